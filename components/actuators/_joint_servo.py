@@ -1,0 +1,64 @@
+"""What the joint actuators share: a position servo per joint, and its target."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Dict, List
+
+import numpy as np
+
+from farsa.component import Actuator, ComponentConfig
+
+
+@dataclasses.dataclass
+class JointServoConfig(ComponentConfig):
+    joints: List[str] = dataclasses.field(default_factory=list)
+    # clamp per joint, degrees; a joint not listed uses its URDF limits
+    ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
+    max_speed: float = 45.0  # deg/s
+    kp: float = 200.0  # N·m/rad
+    kv: float = 5.0  # N·m·s/rad
+
+
+class JointServo(Actuator):
+    """Drives each joint's position servo toward a target that moves at bounded speed.
+
+    The target, not the measured angle, is integrated, so the servo's lag under load
+    never feeds back into the command.
+    """
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size = len(cfg.joints)
+        self.labels = list(cfg.joints)
+
+    def required_joints(self) -> list[str]:
+        return list(self.cfg.joints)
+
+    def build(self, world) -> None:
+        for joint in self.cfg.joints:
+            world.robot.actuator.add(
+                "position", name=f"{self.name}_{joint}", joint=joint, kp=self.cfg.kp, kv=self.cfg.kv
+            )
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.ctrl_ids = np.array([model.actuator(experiment.qualified(f"{self.name}_{j}")).id for j in self.cfg.joints])
+        joints = [model.joint(experiment.qualified(j)) for j in self.cfg.joints]
+        self.qpos_ids = np.array([j.qposadr[0] for j in joints])
+        limits = np.array([j.range for j in joints])
+        for i, name in enumerate(self.cfg.joints):
+            if name in self.cfg.ranges:
+                limits[i] = np.radians(self.cfg.ranges[name])
+        self.low, self.high = limits[:, 0], limits[:, 1]
+        self.control_dt = experiment.control_dt
+        self.max_step = np.radians(self.cfg.max_speed) * self.control_dt
+
+    def reset(self, sim) -> None:
+        self.target = sim.qpos[:, self.qpos_ids].copy()
+
+    def apply(self, sim, velocity_fraction: np.ndarray) -> None:
+        """Move the targets by velocity_fraction in [-1, 1] of max_speed, then clamp."""
+        self.target += velocity_fraction * self.max_step
+        np.clip(self.target, self.low, self.high, out=self.target)
+        sim.ctrl[:, self.ctrl_ids] = self.target

@@ -1,0 +1,31 @@
+"""Motor neurons set desired joint angles, mapped linearly onto each joint's range.
+
+A proportional controller on the angle error sets the joint velocity, bounded by
+max_speed (the paper's steady encoding).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from farsa.registry import register
+
+from ._joint_servo import JointServo, JointServoConfig
+
+
+@dataclasses.dataclass
+class JointAngleConfig(JointServoConfig):
+    name: str = "joint_angle"
+    gain: float = 5.0  # 1/s: velocity per unit angle error
+
+
+@register("actuator", "joint_angle")
+class JointAngle(JointServo):
+    Config = JointAngleConfig
+
+    def write(self, sim, command) -> None:
+        desired = self.low + command * (self.high - self.low)
+        speed = self.cfg.gain * (desired - self.target) * self.control_dt / self.max_step
+        self.apply(sim, np.clip(speed, -1.0, 1.0))

@@ -1,0 +1,156 @@
+"""A layered network: sensors -> hidden -> motors, fully connected layer to layer.
+
+The input and output layers come from the experiment's sensors and actuators. Every
+weight and bias is a parameter in [-5, 5]; so is each hidden neuron's own parameter
+(a leaky integrator's time constant). Parameters listed in `frozen` are set by hand
+and never evolved: they are not in the genome.
+
+The forward pass runs on (P individuals, T trials) at once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from farsa import registry
+from farsa.component import Component, ComponentConfig
+from farsa.errors import FarsaError, closest
+from farsa.neuron import logistic
+
+
+@dataclasses.dataclass
+class LayeredConfig(ComponentConfig):
+    name: str = "layered"
+    hidden: int = 4
+    neuron: str = "logistic"  # the hidden neurons' type, from the neuron registry
+    # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
+    # "b_out[k]", "alpha_hidden[j]", or "w_in_out[i,k]" for a direct sensor-motor link
+    frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
+    # direct sensor -> motor links as [sensor index, motor index] pairs (e.g. a reflex)
+    direct: List[List[int]] = dataclasses.field(default_factory=list)
+    # lesions: neuron label ("hidden.2") -> the value its output is clamped to
+    clamp: Optional[Dict[str, float]] = None
+
+
+@registry.register("network", "layered")
+class Layered(Component):
+    Config = LayeredConfig
+
+    def __init__(self, cfg, inputs: list[str], outputs: list[str]):
+        super().__init__(cfg)
+        self.inputs, self.outputs = inputs, outputs
+        self.n_in, self.n_hidden, self.n_out = len(inputs), cfg.hidden, len(outputs)
+        self.neuron = registry.lookup("neuron", cfg.neuron)(None)
+        k = self.neuron.params_per_neuron
+        n_in, h, n_out = self.n_in, self.n_hidden, self.n_out
+        blocks = [("w_in_hidden", (n_in, h)), ("b_hidden", (h,))]
+        if k:
+            blocks.append(("alpha_hidden" if k == 1 else "params_hidden", (h, k) if k > 1 else (h,)))
+        blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out_full", (n_in, n_out)), ("b_out", (n_out,))]
+        if cfg.direct:
+            blocks.append(("w_direct", (len(cfg.direct),)))
+        self.blocks, offset = {}, 0
+        for block, shape in blocks:
+            size = int(np.prod(shape))
+            self.blocks[block] = (slice(offset, offset + size), shape)
+            offset += size
+        self.num_total = offset
+        self.labels = self._labels()
+        self.free = np.ones(self.num_total, dtype=bool)
+        self.frozen_values = np.zeros(self.num_total)
+        for label, value in cfg.frozen.items():
+            if label not in self.labels:
+                raise FarsaError(f"network.frozen: no parameter '{label}'{closest(label, self.labels)}")
+            index = self.labels.index(label)
+            self.free[index] = False
+            self.frozen_values[index] = value
+        self.num_parameters = int(self.free.sum())
+        self._clamp = self._parse_clamp(cfg.clamp or {})
+
+    def _labels(self) -> list[str]:
+        labels = []
+        for block, (_, shape) in self.blocks.items():
+            if block == "w_direct":
+                labels += [f"w_in_out[{i},{k}]" for i, k in self.cfg.direct]
+            else:
+                labels += [f"{block}[{','.join(map(str, idx))}]" for idx in np.ndindex(*shape)]
+        return labels
+
+    def _parse_clamp(self, clamp: dict) -> list[tuple[str, int, float]]:
+        parsed = []
+        for label, value in clamp.items():
+            match = re.fullmatch(r"(hidden|motor)\.(\d+)", str(label))
+            size = {"hidden": self.n_hidden, "motor": self.n_out}.get(match.group(1)) if match else 0
+            if not match or int(match.group(2)) >= size:
+                raise FarsaError(f"cannot clamp '{label}': use hidden.<0..{self.n_hidden - 1}> or motor.<0..{self.n_out - 1}>")
+            parsed.append((match.group(1), int(match.group(2)), float(value)))
+        return parsed
+
+    def full_parameters(self, genomes: np.ndarray) -> np.ndarray:
+        """(P, num_parameters) free parameters -> (P, num_total) with the frozen ones."""
+        genomes = np.atleast_2d(genomes)
+        full = np.broadcast_to(self.frozen_values, (len(genomes), self.num_total)).copy()
+        full[:, self.free] = genomes
+        return full
+
+    def load(self, genomes: np.ndarray, trials: int) -> None:
+        """Set the weights of P individuals, each run on `trials` simulations."""
+        full = self.full_parameters(genomes)
+        self.P, self.T = len(full), trials
+
+        def block(name):
+            sl, shape = self.blocks[name]
+            return full[:, sl].reshape((len(full),) + shape)
+
+        self.w_in_hidden, self.b_hidden = block("w_in_hidden"), block("b_hidden")[:, None, :]
+        self.hidden_params = None
+        if self.neuron.params_per_neuron:
+            name = "alpha_hidden" if self.neuron.params_per_neuron == 1 else "params_hidden"
+            self.hidden_params = block(name).reshape(len(full), 1, self.n_hidden, -1)
+        self.w_out = block("w_hidden_out") if self.n_hidden else block("w_in_out_full")
+        self.b_out = block("b_out")[:, None, :]
+        self.w_direct = block("w_direct") if self.cfg.direct else None
+        self.reset()
+
+    def reset(self) -> None:
+        self.hidden = np.zeros((self.P, self.T, self.n_hidden))
+        self.motor = np.zeros((self.P, self.T, self.n_out))
+
+    def step(self, sensors: np.ndarray) -> np.ndarray:
+        """sensors (P*T, n_in) -> motor outputs (P*T, n_out), all in [0, 1]."""
+        x = sensors.reshape(self.P, self.T, self.n_in)
+        if self.n_hidden:
+            net = np.matmul(x, self.w_in_hidden) + self.b_hidden
+            self.hidden = self.neuron.activate(net, self.hidden, self.hidden_params)
+            self._apply_clamp("hidden", self.hidden)
+            net_out = np.matmul(self.hidden, self.w_out) + self.b_out
+        else:
+            net_out = np.matmul(x, self.w_out) + self.b_out
+        for link, (i, k) in enumerate(self.cfg.direct):
+            net_out[..., k] += x[..., i] * self.w_direct[:, link, None]
+        self.motor = logistic(net_out)
+        self._apply_clamp("motor", self.motor)
+        return self.motor.reshape(self.P * self.T, self.n_out)
+
+    def _apply_clamp(self, layer: str, values: np.ndarray) -> None:
+        for which, index, value in self._clamp:
+            if which == layer:
+                values[..., index] = value
+
+    def describe(self) -> dict:
+        return {
+            "name": self.name,
+            "layers": [
+                {"layer": "sensors", "size": self.n_in, "neuron": "input"},
+                {"layer": "hidden", "size": self.n_hidden, "neuron": self.cfg.neuron},
+                {"layer": "motors", "size": self.n_out, "neuron": "logistic"},
+            ],
+            "parameters": {
+                block: int(self.free[sl].sum()) for block, (sl, _) in self.blocks.items()
+            } | {"frozen": int((~self.free).sum())},
+            "num_parameters": self.num_parameters,
+        }

@@ -1,0 +1,69 @@
+"""Where a point is, relative to an origin, per axis, normalised to [0, 1].
+
+The paper's reaching sensors: the target's offset from the centre of the body
+(steady encoding) or from the centre of the left palm (unsteady encoding).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List, Optional
+
+import numpy as np
+
+from farsa.component import ComponentConfig, Sensor
+from farsa.errors import FarsaError
+from farsa.registry import register
+
+AXES = ("x", "y", "z")
+
+
+@dataclasses.dataclass
+class RelativePositionConfig(ComponentConfig):
+    name: str = "relative_position"
+    point: str = "target"  # the site sensed
+    origin: str = "base"  # a site, or "base": the robot's root frame
+    # [[x, y, z] low, [x, y, z] high] offsets in metres that map to 0 and 1 (clipped);
+    # null: the bounding box of the task's reachable targets, seen from the origin
+    bounds: Optional[List[List[float]]] = None
+
+
+@register("sensor", "relative_position")
+class RelativePosition(Sensor):
+    Config = RelativePositionConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size = 3
+        self.labels = [f"{cfg.point}-{cfg.origin}.{axis}" for axis in AXES]
+
+    def required_sites(self) -> list[str]:
+        return [s for s in (self.cfg.point, self.cfg.origin) if s != "base"]
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.point_id = model.site(experiment.qualified(self.cfg.point)).id
+        if self.cfg.origin == "base":
+            self.origin_id = None
+            self.base = np.array(experiment.robot.cfg.base_pos, dtype=float)
+        else:
+            self.origin_id = model.site(experiment.qualified(self.cfg.origin)).id
+        if self.cfg.bounds is not None:
+            low, high = np.array(self.cfg.bounds, dtype=float)
+        else:
+            if self.origin_id is not None:
+                raise FarsaError(f"sensor {self.name}: bounds: null needs origin: base; give explicit bounds for origin {self.cfg.origin}")
+            offsets = experiment.task.reachable_targets - self.base
+            low, high = offsets.min(axis=0), offsets.max(axis=0)
+        self.low, self.scale = low, 1.0 / np.maximum(high - low, 1e-9)
+
+    def read(self, sim, out) -> None:
+        origin = self.base if self.origin_id is None else sim.site_xpos[:, self.origin_id]
+        np.subtract(sim.site_xpos[:, self.point_id], origin, out=out)
+        out -= self.low
+        out *= self.scale
+        np.clip(out, 0.0, 1.0, out=out)
+
+    def describe(self) -> dict:
+        return super().describe() | {"origin": self.cfg.origin, "low_m": self.low.round(4).tolist(),
+                                     "high_m": (self.low + 1 / self.scale).round(4).tolist()}

@@ -1,0 +1,204 @@
+"""Reaching with the iCub's left arm (Massera et al. 2014, section 4).
+
+The reachable targets are the palm centre at every posture of the Table 1 grid (2304).
+Training uses a crowding-distance subset of them, each moved at random inside a sphere
+of `jitter_diameter` every generation; a trial lasts up to 17.5 s at 25 Hz; the fitness
+is eq. 2, F = sum_t exp(-d_t / 0.04), with d_t the final palm-target distance. In the
+incremental variant a trial scores the maximum (1) while d_t is below a threshold
+that starts at 5 cm and shrinks as the population improves.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from typing import Any, Dict, List
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from farsa.component import Component, ComponentConfig
+from farsa.errors import FarsaError, closest
+from farsa.registry import register
+
+ENCODINGS = ("steady", "unsteady")
+
+
+@dataclasses.dataclass
+class IncrementalConfig:
+    start: float = 0.05  # m
+    shrink: float = 0.2  # fraction removed after a generation that passes
+    mean_trial_fitness_above: float = 0.6
+    zero_below: float = 0.01  # m
+
+
+@dataclasses.dataclass
+class ReachConfig(ComponentConfig):
+    name: str = "reach"
+    encoding: str = "unsteady"  # steady | unsteady
+    incremental: bool = False
+    trials: int = 400
+    duration_s: float = 17.5
+    control_hz: float = 25.0
+    jitter_diameter: float = 0.02  # m
+    distance_scale: float = 0.04  # m, eq. 2
+    success_distance: float = 0.05  # m, post-evaluation
+    hand_site: str = "l_palm"
+    # Table 1: the angles (degrees) whose combinations give the reachable targets
+    grid: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
+    # clamp (degrees) that the actuators use, by interpolation from the task's YAML
+    joint_ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
+    # start posture (degrees) of the driven joints; other joints keep the robot's posture
+    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    incremental_threshold: IncrementalConfig = dataclasses.field(default_factory=IncrementalConfig)
+    encodings: Dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> {sensors, actuators}
+
+
+def crowding_distance(points: np.ndarray) -> np.ndarray:
+    """Deb et al. (2000)'s crowding distance of each point, over its coordinates."""
+    n, dims = points.shape
+    distance = np.zeros(n)
+    for axis in range(dims):
+        order = np.argsort(points[:, axis], kind="stable")
+        values = points[order, axis]
+        span = values[-1] - values[0]
+        distance[order[0]] = distance[order[-1]] = np.inf
+        if span > 0 and n > 2:
+            distance[order[1:-1]] += (values[2:] - values[:-2]) / span
+    return distance
+
+
+def crowding_subset(points: np.ndarray, count: int) -> np.ndarray:
+    """Indices of `count` points spread as evenly as possible: drop the most crowded, repeat."""
+    keep = np.arange(len(points))
+    while len(keep) > count:
+        distance = crowding_distance(points[keep])
+        keep = np.delete(keep, int(np.argmin(distance)))
+    return keep
+
+
+def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarray:
+    direction = rng.normal(size=(n, 3))
+    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+    return direction * (0.5 * diameter * rng.random((n, 1)) ** (1.0 / 3.0))
+
+
+@register("task", "reach")
+class Reach(Component):
+    Config = ReachConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        if cfg.encoding not in cfg.encodings:
+            raise FarsaError(
+                f"unknown task.encoding '{cfg.encoding}'{closest(cfg.encoding, cfg.encodings)}; "
+                f"available: {', '.join(cfg.encodings)}"
+            )
+        for key in ("trials", "duration_s", "control_hz"):
+            if getattr(cfg, key) <= 0:
+                raise FarsaError(f"task.{key} must be positive, got {getattr(cfg, key)}")
+        self.trial_steps = int(cfg.duration_s * cfg.control_hz)
+        self.threshold = cfg.incremental_threshold.start if cfg.incremental else 0.0
+
+    # -- what the compiler asks -------------------------------------------------------
+    def devices(self) -> tuple[list, list]:
+        encoding = self.cfg.encodings[self.cfg.encoding]
+        return list(encoding["sensors"]), list(encoding["actuators"])
+
+    def required_joints(self) -> list[str]:
+        return list(self.cfg.grid)
+
+    def required_sites(self) -> list[str]:
+        return [self.cfg.hand_site]
+
+    def build(self, world) -> None:
+        # the target is a mocap body, so each simulation of a batch has its own
+        body = world.arena.worldbody.add("body", name="target", mocap=True)
+        body.add("site", name="target", type="sphere", size=[0.01], rgba=[1, 0.2, 0.2, 0.6])
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.hand_site = model.site(experiment.qualified(self.cfg.hand_site)).id
+        self.target_mocap = model.body("target").mocapid[0]
+        self.reachable_targets = self.palm_positions(experiment, self.grid_postures())
+        self.training_indices = crowding_subset(self.reachable_targets, min(self.cfg.trials, len(self.reachable_targets)))
+        self.training_targets = self.reachable_targets[self.training_indices]
+
+    def grid_postures(self) -> dict[str, np.ndarray]:
+        """Every combination of the grid's angles (degrees), one array per joint."""
+        names = list(self.cfg.grid)
+        combos = np.array(list(itertools.product(*(self.cfg.grid[n] for n in names))), dtype=float)
+        return {name: combos[:, i] for i, name in enumerate(names)}
+
+    def palm_positions(self, experiment, postures: dict[str, np.ndarray]) -> np.ndarray:
+        """World position of the hand site at each posture (degrees), by batched kinematics."""
+        model = experiment.model
+        n = len(next(iter(postures.values())))
+        batch = mujoco.batch.Batch(model, nsim=n, nthread=1)
+        qpos = batch.bind("qpos")
+        qpos[:] = experiment.qpos0
+        for joint, degrees in postures.items():
+            qpos[:, model.joint(experiment.qualified(joint)).qposadr[0]] = np.radians(degrees)
+        site_xpos = batch.bind("site_xpos")
+        batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+        return site_xpos[:, self.hand_site].copy()
+
+    # -- trials -------------------------------------------------------------------------
+    def training_trials(self, rng: np.random.Generator) -> dict:
+        centres = self.training_targets
+        return {"targets": centres + sphere_jitter(rng, len(centres), self.cfg.jitter_diameter)}
+
+    def post_evaluation_trials(self) -> dict:
+        return {"targets": self.reachable_targets}
+
+    def reset(self, sim, trials: dict, individuals: int) -> None:
+        sim.mocap_pos[:, self.target_mocap] = np.tile(trials["targets"], (individuals, 1))
+
+    def step(self, sim, step: int) -> None:
+        pass
+
+    def score(self, sim, trials: dict) -> tuple[np.ndarray, dict]:
+        """Per-simulation fitness (eq. 2 terms) and the final distances."""
+        distance = np.linalg.norm(sim.site_xpos[:, self.hand_site] - sim.mocap_pos[:, self.target_mocap], axis=1)
+        fitness = np.exp(-distance / self.cfg.distance_scale)
+        if self.threshold > 0:
+            fitness[distance < self.threshold] = 1.0
+        return fitness, {"distance": distance}
+
+    worst_trial_fitness = 0.0
+
+    # -- curriculum ---------------------------------------------------------------------
+    def end_generation(self, fitness: np.ndarray, trials_per_individual: int) -> None:
+        """Shrink the incremental threshold after a generation whose mean trial fitness passes."""
+        rule = self.cfg.incremental_threshold
+        if self.threshold > 0 and np.mean(fitness) / trials_per_individual > rule.mean_trial_fitness_above:
+            self.threshold *= 1.0 - rule.shrink
+            if self.threshold < rule.zero_below:
+                self.threshold = 0.0
+
+    def curriculum_state(self) -> dict:
+        return {"threshold_m": self.threshold} if self.cfg.incremental else {}
+
+    def report(self, details: dict) -> dict:
+        distance = details["distance"]
+        reached = distance <= self.cfg.success_distance
+        return {
+            "targets": int(len(distance)),
+            "reached_percent": float(100.0 * reached.mean()),
+            "success_distance_m": self.cfg.success_distance,
+            "mean_distance_m": float(distance.mean()),
+            "median_distance_m": float(np.median(distance)),
+            "distances_m": distance.round(5).tolist(),
+        }
+
+    def describe(self) -> dict:
+        return {
+            "name": self.name,
+            "encoding": self.cfg.encoding,
+            "incremental": self.cfg.incremental,
+            "reachable_targets": len(self.reachable_targets),
+            "training_trials": len(self.training_targets),
+            "trial_steps": self.trial_steps,
+            "control_hz": self.cfg.control_hz,
+        }

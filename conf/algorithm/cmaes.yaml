@@ -1,0 +1,10 @@
+# CMA-ES through pycma, real genomes bounded to [-weight_range, weight_range]
+defaults:
+  - cmaes_schema
+  - _self_
+
+name: cmaes
+generations: 1000
+population: 40
+sigma0: 1.0
+weight_range: 5.0

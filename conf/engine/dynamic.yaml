@@ -1,0 +1,11 @@
+# MuJoCo physics, every individual x trial stepped together in mujoco.batch.Batch
+defaults:
+  - dynamic_schema
+  - _self_
+
+name: dynamic
+timestep: 0.005  # s; must divide the task's control period
+threads: 0       # 0: all cores
+integrator: implicitfast
+cone: elliptic
+impratio: 10.0

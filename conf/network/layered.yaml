@@ -1,0 +1,11 @@
+# sensors -> hidden -> motors; input and output sizes come from the task's devices
+defaults:
+  - layered_schema
+  - _self_
+
+name: layered
+hidden: 4
+neuron: logistic  # logistic | leaky_integrator | threshold
+frozen: {}
+direct: []
+clamp: null

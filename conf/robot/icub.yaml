@@ -1,0 +1,13 @@
+# The iCub upper body, derived from the official icub-models URDF (CC BY-SA 4.0).
+defaults:
+  - icub_schema
+  - _self_
+
+name: icub
+urdf_model: iCubGenova01
+base_pos: [0.0, 0.0, 0.0]
+# start posture, degrees; a joint no actuator drives is welded here
+posture:
+  r_shoulder_pitch: -30.0
+  r_shoulder_roll: 30.0
+  r_elbow: 45.0

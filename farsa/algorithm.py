@@ -1,0 +1,34 @@
+"""The ask/tell interface every adaptive algorithm implements.
+
+ask() gives the parameter vectors to evaluate this generation, (P, n) in [-range, range];
+tell() takes their fitness (higher is better). Bit genomes and real genomes go through
+the same loop: an algorithm decodes its own genotype in ask().
+"""
+
+from __future__ import annotations
+
+import abc
+
+import numpy as np
+
+from .component import Component
+
+
+class Algorithm(Component, abc.ABC):
+    def __init__(self, cfg, num_parameters: int, seed: np.random.SeedSequence):
+        super().__init__(cfg)
+        self.num_parameters = num_parameters
+        self.seed = seed
+        self.best_params: np.ndarray | None = None  # best individual of the last generation
+        self.best_fitness = -np.inf
+
+    @abc.abstractmethod
+    def ask(self) -> np.ndarray:
+        """(P, n) parameters to evaluate."""
+
+    @abc.abstractmethod
+    def tell(self, fitness: np.ndarray) -> None:
+        """Fitness (P,) of what ask() gave."""
+
+    def describe(self) -> dict:
+        return {"name": self.name, "generations": self.cfg.generations}

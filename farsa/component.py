@@ -1,0 +1,66 @@
+"""The interfaces components implement.
+
+Everything runtime works on a batch of B = individuals x trials simulations: sensors
+read (B, size) arrays, actuators write (B, size) arrays, the engine steps all B at
+once. A component names the joints and sites it needs; the compiler checks that the
+robot has them before anything is built.
+"""
+
+from __future__ import annotations
+
+import abc
+import dataclasses
+from typing import ClassVar
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class ComponentConfig:
+    name: str = "???"
+
+
+class Component:
+    Config: ClassVar[type] = ComponentConfig
+    kind: ClassVar[str]
+    name: ClassVar[str]
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+
+
+class Device(Component):
+    """A sensor or an actuator: `size` values per simulation, each with a label."""
+
+    size: int = 0
+    labels: list[str]
+
+    def required_joints(self) -> list[str]:
+        return []
+
+    def required_sites(self) -> list[str]:
+        return []
+
+    def build(self, world) -> None:
+        """Add what the device needs to the world MJCF (world.arena, world.robot)."""
+
+    def bind(self, experiment) -> None:
+        """Look up model indices once, so read/write do no name lookups."""
+
+    def reset(self, sim) -> None:
+        """Called after the engine reset each simulation to its start state."""
+
+    def describe(self) -> dict:
+        return {"name": self.name, "size": self.size, "labels": list(self.labels)}
+
+
+class Sensor(Device, abc.ABC):
+    @abc.abstractmethod
+    def read(self, sim, out: np.ndarray) -> None:
+        """Write this sensor's (B, size) values, in [0, 1], into out."""
+
+
+class Actuator(Device, abc.ABC):
+    @abc.abstractmethod
+    def write(self, sim, command: np.ndarray) -> None:
+        """Apply motor-neuron outputs, (B, size) in [0, 1], to the simulations."""

@@ -1,0 +1,134 @@
+"""Composing the Hydra config, with errors a user can act on."""
+
+from __future__ import annotations
+
+import difflib
+
+import importlib.resources
+from typing import Iterable
+
+from hydra import compose as hydra_compose
+from hydra import initialize_config_module
+from hydra.core.global_hydra import GlobalHydra
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException, MissingConfigException
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from . import registry, schema
+from .errors import ConfigKeyError, FarsaError, closest
+
+CONFIG_MODULE = "farsa.conf"
+CONFIG_NAME = "config"
+
+
+def groups() -> dict[str, list[str]]:
+    """Each config group and its options, read from the installed conf package."""
+    root = importlib.resources.files(CONFIG_MODULE)
+    found = {}
+    for entry in root.iterdir():
+        if entry.is_dir() and not entry.name.startswith(("_", ".")):
+            found[entry.name] = sorted(p.name[:-5] for p in entry.iterdir() if p.name.endswith(".yaml"))
+    return found
+
+
+def first_of_sweeps(overrides: Iterable[str]) -> list[str]:
+    """A multirun's overrides with each sweep replaced by its first value."""
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
+    out = []
+    for override in parsed:
+        if override.is_sweep_override():
+            value = next(iter(override.sweep_string_iterator()))
+            out.append(f"{override.get_key_element()}={value}")
+        else:
+            out.append(override.input_line)
+    return out
+
+
+def _check_group_choices(overrides: list[str], known: dict[str, list[str]]) -> None:
+    for line in overrides:
+        key, _, value = line.lstrip("+~").partition("=")
+        if key in known and value and value not in known[key]:
+            raise ConfigKeyError(
+                f"unknown {key} '{value}'{closest(value, known[key])}; available: {', '.join(known[key])}"
+            )
+
+
+def _check_value_keys(cfg: DictConfig, overrides: list[str], known: dict[str, list[str]]) -> None:
+    """Name the first override key that the composed config lacks, with the closest one."""
+    for line in overrides:
+        if line.startswith(("+", "~")):
+            continue
+        key = line.partition("=")[0]
+        if key in known:
+            continue
+        node, path = cfg, []
+        for part in key.split("."):
+            if not isinstance(node, DictConfig):
+                break
+            if part not in node:
+                options = [str(k) for k in node.keys()]
+                match = difflib.get_close_matches(part, options, n=1, cutoff=0.5)
+                hint = f" (did you mean '{'.'.join(path + match)}'?)" if match else ""
+                where = f" in '{'.'.join(path)}'" if path else ""
+                raise ConfigKeyError(f"unknown key '{key}'{hint}; valid keys{where}: {', '.join(options)}")
+            node = node[part]
+            path.append(part)
+
+
+def compose(overrides: list[str] | None = None, validate: bool = True) -> DictConfig:
+    """The composed, checked config for these overrides (as on the command line)."""
+    overrides = list(overrides or [])
+    registry.load_builtins()
+    schema.store_schemas()
+    known = groups()
+    user = [o for o in overrides if not o.lstrip("+~").startswith("hydra")]
+    _check_group_choices(user, known)
+    group_lines = [o for o in user if o.lstrip("+~").partition("=")[0] in known]
+    if GlobalHydra.instance().is_initialized():
+        GlobalHydra.instance().clear()
+    with initialize_config_module(config_module=CONFIG_MODULE, version_base="1.3"):
+        try:
+            base = hydra_compose(CONFIG_NAME, overrides=group_lines)
+            _check_value_keys(base, user, known)
+            cfg = hydra_compose(CONFIG_NAME, overrides=user)
+        except MissingConfigException as err:
+            raise ConfigKeyError(str(err).splitlines()[0]) from None
+        except HydraException as err:
+            raise ConfigKeyError(_hydra_message(err)) from None
+    if validate:
+        check(cfg)
+    return cfg
+
+
+def _hydra_message(err: Exception) -> str:
+    cause = err
+    while cause is not None:
+        line = schema.describe_error(cause)
+        if line:
+            return line
+        cause = cause.__cause__ or cause.__context__
+    return str(err).splitlines()[0]
+
+
+def check(cfg: DictConfig) -> None:
+    """What composition cannot see: the action, and that a robot and a task are chosen."""
+    if cfg.action not in schema.ACTIONS:
+        raise ConfigKeyError(f"unknown action '{cfg.action}'{closest(cfg.action, schema.ACTIONS)}; use one of {', '.join(schema.ACTIONS)}")
+    for group in ("robot", "task"):
+        if cfg.get(group) is None:
+            options = ", ".join(groups().get(group, []))
+            raise FarsaError(f"no {group} chosen: add +{group}=<name> (available: {options})")
+
+
+def resolved_yaml(cfg: DictConfig) -> str:
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    plain.pop("hydra", None)
+    return OmegaConf.to_yaml(plain)
+
+
+def with_overrides(cfg: DictConfig, overrides: dict) -> DictConfig:
+    cfg = cfg.copy()
+    with open_dict(cfg):
+        for key, value in overrides.items():
+            OmegaConf.update(cfg, key, value, merge=False)
+    return cfg

@@ -1,0 +1,1 @@
+"""Engines: what advances a batch of simulations by one control step."""

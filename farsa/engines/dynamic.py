@@ -1,0 +1,89 @@
+"""MuJoCo physics for a whole batch at once, through `mujoco.batch.Batch`.
+
+Each control step is `substeps` calls of mj_step, run in C on `threads` threads (0: all
+cores); results are bit-identical at any thread count. Positions are recomputed after
+each control step (stage mjSTAGE_POS), so sensors read the current state.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from ..component import Component, ComponentConfig
+from ..errors import FarsaError
+from ..registry import register
+
+
+@dataclasses.dataclass
+class DynamicEngineConfig(ComponentConfig):
+    name: str = "dynamic"
+    timestep: float = 0.005  # s; 5 ms is stable for the iCub servos and the grasp contacts
+    threads: int = 0  # 0: every core
+    integrator: str = "implicitfast"
+    cone: str = "elliptic"
+    impratio: float = 10.0
+
+
+@register("engine", "dynamic")
+class DynamicEngine(Component):
+    Config = DynamicEngineConfig
+
+    def configure(self, arena, control_dt: float) -> None:
+        substeps = control_dt / self.cfg.timestep
+        if self.cfg.timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
+            raise FarsaError(
+                f"engine.timestep={self.cfg.timestep} must divide the control period {control_dt} s; "
+                f"try {control_dt / max(1, round(substeps))}"
+            )
+        self.substeps = int(round(substeps))
+        self.control_dt = control_dt
+        arena.option.timestep = self.cfg.timestep
+        arena.option.integrator = self.cfg.integrator
+        arena.option.cone = self.cfg.cone
+        arena.option.impratio = self.cfg.impratio
+
+    @property
+    def threads(self) -> int:
+        return self.cfg.threads or os.cpu_count() or 1
+
+    def start(self, model: mujoco.MjModel, nsim: int) -> None:
+        """Allocate nsim simulations (reused while nsim stays the same)."""
+        if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
+            return
+        self.model, self.nsim = model, nsim
+        self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=self.threads)
+        self.qpos = self.batch.bind("qpos")
+        self.qvel = self.batch.bind("qvel")
+        self.ctrl = self.batch.bind("ctrl")
+        self.mocap_pos = self.batch.bind("mocap_pos")
+        self.site_xpos = self.batch.bind("site_xpos")
+        self.failed = np.zeros(nsim, dtype=bool)
+
+    def reset(self, qpos0: np.ndarray) -> None:
+        self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self.qpos[:] = qpos0
+        self.failed[:] = False
+
+    def forward(self) -> None:
+        self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+
+    def step(self) -> None:
+        try:
+            self.batch.step(nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
+        except mujoco.batch.SimulationError as err:
+            # only the simulations that failed end; the task scores them as worst
+            self.failed[err.ids] = True
+
+    def describe(self) -> dict:
+        return {
+            "name": self.name,
+            "timestep_s": self.cfg.timestep,
+            "substeps_per_control_step": self.substeps,
+            "threads": self.threads,
+            "integrator": self.cfg.integrator,
+        }

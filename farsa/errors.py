@@ -1,0 +1,27 @@
+"""Errors a user can act on: one line that names the culprit and the fix."""
+
+from __future__ import annotations
+
+import difflib
+
+
+class FarsaError(Exception):
+    """Bad input; the CLI prints the message on one line and exits 2."""
+
+
+class ConfigKeyError(FarsaError):
+    pass
+
+
+class UnknownComponentError(FarsaError):
+    pass
+
+
+class MissingPartsError(FarsaError):
+    pass
+
+
+def closest(word: str, options) -> str:
+    """' (did you mean X?)' for the closest of options, or ''."""
+    match = difflib.get_close_matches(str(word), [str(o) for o in options], n=1, cutoff=0.5)
+    return f" (did you mean '{match[0]}'?)" if match else ""

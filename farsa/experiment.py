@@ -1,0 +1,227 @@
+"""The experiment compiler: a composed config in, one runnable Experiment out.
+
+It looks every named component up in the registry, checks that the robot has what the
+task, sensors and actuators need, assembles the world with dm_control.mjcf (arena +
+robot + task props + actuators), welds every joint nothing drives at its posture,
+compiles the world once to an MjModel, and lays out the network and its genome.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+from omegaconf import DictConfig
+
+from . import registry
+from .errors import FarsaError, MissingPartsError
+from .schema import component_config
+
+
+@dataclasses.dataclass
+class World:
+    arena: mjcf.RootElement
+    robot: mjcf.RootElement
+
+
+def _axis_angle_quat(axis, angle) -> np.ndarray:
+    axis = np.asarray(axis, dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * axis])
+
+
+def _quat_mul(a, b) -> np.ndarray:
+    out = np.empty(4)
+    mujoco.mju_mulQuat(out, np.asarray(a, float), np.asarray(b, float))
+    return out
+
+
+def weld_joint(joint, angle: float) -> None:
+    """Replace a hinge by the fixed rotation it has at `angle` (radians)."""
+    body = joint.parent
+    axis = joint.axis if joint.axis is not None else [0, 0, 1]
+    pivot = np.asarray(joint.pos if joint.pos is not None else [0, 0, 0], dtype=float)
+    rotation = _axis_angle_quat(axis, angle)
+    quat = body.quat if body.quat is not None else [1, 0, 0, 0]
+    # rotating about the pivot (in the body frame) also moves the body origin
+    moved = np.empty(3)
+    mujoco.mju_rotVecQuat(moved, -pivot, rotation)
+    shift = np.empty(3)
+    mujoco.mju_rotVecQuat(shift, pivot + moved, np.asarray(quat, float))
+    body.pos = np.asarray(body.pos if body.pos is not None else [0, 0, 0], float) + shift
+    body.quat = _quat_mul(quat, rotation)
+    joint.remove()
+
+
+class Experiment:
+    """A compiled experiment: model, devices, network, task and how to evaluate them."""
+
+    def __init__(self, cfg: DictConfig):
+        registry.load_builtins()
+        self.cfg = cfg
+        robot_cls, robot_cfg = component_config("robot", cfg.robot, "robot")
+        task_cls, task_cfg = component_config("task", cfg.task, "task")
+        engine_cls, engine_cfg = component_config("engine", cfg.engine, "engine")
+        self.robot, self.task, self.engine = robot_cls(robot_cfg), task_cls(task_cfg), engine_cls(engine_cfg)
+        sensor_entries, actuator_entries = self.task.devices()
+        self.sensors = [c(k) for c, k in (component_config("sensor", e, f"sensors[{i}]") for i, e in enumerate(sensor_entries))]
+        self.actuators = [c(k) for c, k in (component_config("actuator", e, f"actuators[{i}]") for i, e in enumerate(actuator_entries))]
+        self.devices = self.sensors + self.actuators
+        self.model = self._compile_world()
+        self.sensor_slices = self._slices(self.sensors)
+        self.actuator_slices = self._slices(self.actuators)
+        network_cls, network_cfg = component_config("network", cfg.network, "network")
+        self.network = network_cls(
+            network_cfg,
+            [f"{s.name}:{label}" for s in self.sensors for label in s.labels],
+            [f"{a.name}:{label}" for a in self.actuators for label in a.labels],
+        )
+        self.num_parameters = self.network.num_parameters
+        self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
+        self.task.bind(self)
+        for device in self.devices:
+            device.bind(self)
+        self._inputs = None
+
+    # -- compile --------------------------------------------------------------------
+    def _compile_world(self) -> mujoco.MjModel:
+        robot_mjcf = self.robot.build()
+        robot_joints = {j.name for j in robot_mjcf.find_all("joint")}
+        needed = list(self.task.required_joints()) + [j for d in self.devices for j in d.required_joints()]
+        missing = sorted(set(needed) - robot_joints)
+        if missing:
+            raise MissingPartsError(
+                f"task '{self.task.name}' needs joints that robot '{self.robot.name}' lacks: {', '.join(missing)}; "
+                f"the robot has: {', '.join(sorted(robot_joints))}"
+            )
+        arena = mjcf.RootElement(model="farsa")
+        arena.compiler.angle = "radian"
+        arena.compiler.fusestatic = True  # links welded below collapse into their parents
+        arena.option.gravity = [0, 0, -9.81]
+        self.control_dt = 1.0 / self.task.cfg.control_hz
+        self.engine.configure(arena, self.control_dt)
+        world = World(arena, robot_mjcf)
+        self.task.build(world)
+        for device in self.devices:
+            device.build(world)
+
+        sites = {s.name for s in robot_mjcf.find_all("site")} | {s.name for s in arena.find_all("site")}
+        missing_sites = sorted(({s for d in self.devices for s in d.required_sites()} | set(self.task.required_sites())) - sites)
+        if missing_sites:
+            raise MissingPartsError(
+                f"task '{self.task.name}' needs sites that robot '{self.robot.name}' lacks: {', '.join(missing_sites)}"
+            )
+
+        self.driven_joints = sorted({j for d in self.actuators for j in d.required_joints()})
+        self.posture = {**self.robot.cfg.posture, **self.task.cfg.posture}
+        for joint in robot_mjcf.find_all("joint"):
+            if joint.name not in self.driven_joints:
+                weld_joint(joint, np.radians(self.posture.get(joint.name, 0.0)))
+        for geom in robot_mjcf.find_all("geom"):
+            # the robot's links touch the world, not each other (see robots/icub/README.md)
+            geom.contype, geom.conaffinity = 2, 1
+        frame = arena.attach(robot_mjcf)
+        frame.pos = list(self.robot.cfg.base_pos)
+        self.xml = arena.to_xml_string()
+        try:
+            model = mujoco.MjModel.from_xml_string(self.xml)
+        except ValueError as err:
+            raise FarsaError(f"MuJoCo could not compile the world: {str(err).splitlines()[0]}") from None
+        prefix = self.robot.prefix
+        for body in range(model.nbody):
+            if model.body(body).name.startswith(prefix):
+                model.body_gravcomp[body] = 1.0  # the servos hold posture, not fight gravity
+        self.qpos0 = model.qpos0.copy()
+        for joint in self.driven_joints:
+            self.qpos0[model.joint(prefix + joint).qposadr[0]] = np.radians(self.posture.get(joint, 0.0))
+        return model
+
+    def qualified(self, name: str) -> str:
+        """A model element's full name: the robot's prefix if the robot has it."""
+        prefixed = self.robot.prefix + name
+        for kind in (mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_BODY):
+            if mujoco.mj_name2id(self.model, kind, prefixed) >= 0:
+                return prefixed
+        return name
+
+    @staticmethod
+    def _slices(devices) -> list[slice]:
+        slices, start = [], 0
+        for device in devices:
+            slices.append(slice(start, start + device.size))
+            start += device.size
+        return slices
+
+    # -- evaluate -------------------------------------------------------------------
+    def evaluate(self, params: np.ndarray, trials: dict) -> tuple[np.ndarray, np.ndarray, dict]:
+        """Run P individuals on every trial at once.
+
+        Returns the fitness per individual (P,), per trial (P, T), and the task's details
+        (each (P, T)).
+        """
+        params = np.atleast_2d(params)
+        individuals, count = len(params), len(next(iter(trials.values())))
+        nsim = individuals * count
+        engine = self.engine
+        engine.start(self.model, nsim)
+        if self._inputs is None or len(self._inputs) != nsim:
+            self._inputs = np.zeros((nsim, self.network.n_in))
+        engine.reset(self.qpos0)
+        self.task.reset(engine, trials, individuals)
+        engine.forward()
+        for device in self.devices:
+            device.reset(engine)
+        self.network.load(params, count)
+        inputs = self._inputs
+        for step in range(self.task.trial_steps):
+            for sensor, sl in zip(self.sensors, self.sensor_slices):
+                sensor.read(engine, inputs[:, sl])
+            outputs = self.network.step(inputs)
+            for actuator, sl in zip(self.actuators, self.actuator_slices):
+                actuator.write(engine, outputs[:, sl])
+            engine.step()
+            self.task.step(engine, step)
+        per_trial, details = self.task.score(engine, trials)
+        per_trial[engine.failed] = self.task.worst_trial_fitness
+        per_trial = per_trial.reshape(individuals, count)
+        details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
+        details["unstable"] = engine.failed.reshape(individuals, count).copy()
+        return per_trial.sum(axis=1), per_trial, details
+
+    def post_evaluate(self, params: np.ndarray, trials: dict | None = None) -> dict:
+        """The task's report for one individual over its post-evaluation set."""
+        trials = trials or self.task.post_evaluation_trials()
+        started = time.perf_counter()
+        fitness, _, details = self.evaluate(np.atleast_2d(params)[:1], trials)
+        report = self.task.report({k: v[0] for k, v in details.items()})
+        return {"fitness": float(fitness[0]), "wall_s": round(time.perf_counter() - started, 3)} | report
+
+    def make_algorithm(self, seed: np.random.SeedSequence):
+        return self.algorithm_cls(self.algorithm_cfg, self.num_parameters, seed)
+
+    # -- describe -------------------------------------------------------------------
+    def describe(self) -> dict:
+        algorithm = self.make_algorithm(np.random.SeedSequence(0)).describe()
+        return {
+            "robot": self.robot.describe() | {"driven_joints": self.driven_joints,
+                                              "welded_joints": sorted(set(self._robot_joint_names()) - set(self.driven_joints))},
+            "engine": self.engine.describe(),
+            "task": self.task.describe(),
+            "sensors": [s.describe() for s in self.sensors],
+            "actuators": [a.describe() for a in self.actuators],
+            "network": self.network.describe(),
+            "num_parameters": self.num_parameters,
+            "algorithm": algorithm,
+            "model": {"nbody": self.model.nbody, "njnt": self.model.njnt, "nu": self.model.nu, "ngeom": self.model.ngeom},
+        }
+
+    def _robot_joint_names(self) -> list[str]:
+        return [j.name for j in self.robot.build().find_all("joint")]
+
+    def evolve(self, run_dir=None, **kwargs):
+        from .evolution import evolve
+
+        return evolve(self, run_dir, **kwargs)

@@ -1,0 +1,70 @@
+"""Components by kind and name: the built-ins plus third-party entry points.
+
+A third-party package adds components with an entry point in the group
+`farsa.components` that names a module; importing it runs its `@register` calls.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from importlib import metadata
+
+from .errors import FarsaError, UnknownComponentError, closest
+
+KINDS = ("robot", "sensor", "actuator", "network", "neuron", "algorithm", "task", "engine")
+ENTRY_POINT_GROUP = "farsa.components"
+BUILTIN_PACKAGES = ("farsa.engines", "farsa.components", "farsa.robots")
+
+_components: dict[str, dict[str, type]] = {kind: {} for kind in KINDS}
+_loaded = False
+
+
+def register(kind: str, name: str):
+    """Class decorator: make a component findable as (kind, name)."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown component kind '{kind}'; kinds: {', '.join(KINDS)}")
+
+    def decorate(cls):
+        cls.kind, cls.name = kind, name
+        _components[kind][name] = cls
+        return cls
+
+    return decorate
+
+
+def load_builtins() -> None:
+    """Import every built-in component module and every plugin, once."""
+    global _loaded
+    if _loaded:
+        return
+    _loaded = True
+    for package_name in BUILTIN_PACKAGES:
+        package = importlib.import_module(package_name)
+        for info in pkgutil.walk_packages(package.__path__, package_name + "."):
+            if not info.name.rsplit(".", 1)[-1].startswith("_"):
+                importlib.import_module(info.name)
+    for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            entry.load()
+        except Exception as err:  # a broken plugin must not read like a farsa bug
+            raise FarsaError(
+                f"plugin entry point '{entry.name} = {entry.value}' (group {ENTRY_POINT_GROUP}) "
+                f"failed to load: {type(err).__name__}: {err}; fix or uninstall that package"
+            ) from err
+
+
+def available(kind: str) -> list[str]:
+    load_builtins()
+    return sorted(_components[kind])
+
+
+def lookup(kind: str, name: str) -> type:
+    load_builtins()
+    try:
+        return _components[kind][name]
+    except KeyError:
+        raise UnknownComponentError(
+            f"unknown {kind} '{name}'{closest(name, _components[kind])}; "
+            f"available: {', '.join(available(kind)) or 'none'}"
+        ) from None

@@ -1,0 +1,94 @@
+"""The run log: `<run dir>/run.mcap`, low-rate data as JSON messages.
+
+- metadata `farsa.config` (the resolved YAML), `farsa.overrides`, `farsa.versions`;
+- attachment `model.xml`, the compiled world;
+- `/farsa/generation`: one message per generation (fitness stats, curriculum state);
+- `/farsa/best`: the best genome of each generation;
+- `/farsa/post_evaluation`: post-evaluation results.
+
+The log is flushed (chunk closed, file fsynced) after every generation, so a killed run
+stays readable up to its last generation; finish() writes the index.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import platform
+import time
+from importlib import metadata
+
+from mcap.writer import CompressionType, Writer
+
+TOPICS = {
+    "/farsa/generation": {
+        "type": "object",
+        "required": ["generation", "best", "mean", "min", "std", "evaluations", "wall_s"],
+        "properties": {
+            "generation": {"type": "integer"},
+            "best": {"type": "number"},
+            "mean": {"type": "number"},
+            "min": {"type": "number"},
+            "std": {"type": "number"},
+            "evaluations": {"type": "integer"},
+            "wall_s": {"type": "number"},
+        },
+    },
+    "/farsa/best": {
+        "type": "object",
+        "required": ["generation", "fitness", "genome"],
+        "properties": {"genome": {"type": "array", "items": {"type": "number"}}},
+    },
+    "/farsa/post_evaluation": {"type": "object"},
+}
+
+PACKAGES = ("farsa", "mujoco", "dm-control", "hydra-core", "omegaconf", "numpy", "mcap", "icub-models", "cma")
+
+
+def versions() -> dict[str, str]:
+    found = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = "not installed"
+    return found
+
+
+class RunLog:
+    def __init__(self, path: pathlib.Path, config_yaml: str, overrides: list[str], model_xml: str | None = None):
+        self.path = pathlib.Path(path)
+        self.file = open(self.path, "xb")  # never overwrite an earlier run
+        self.writer = Writer(self.file, compression=CompressionType.ZSTD)
+        self.writer.start(profile="farsa", library=f"farsa {versions()['farsa']}")
+        self.channels = {}
+        for topic, schema in TOPICS.items():
+            schema_id = self.writer.register_schema(
+                name=topic.rsplit("/", 1)[-1], encoding="jsonschema", data=json.dumps(schema).encode()
+            )
+            self.channels[topic] = self.writer.register_channel(topic=topic, message_encoding="json", schema_id=schema_id)
+        self.writer.add_metadata("farsa.config", {"yaml": config_yaml})
+        self.writer.add_metadata("farsa.overrides", {"json": json.dumps(list(overrides))})
+        self.writer.add_metadata("farsa.versions", versions())
+        if model_xml is not None:
+            now = time.time_ns()
+            self.writer.add_attachment(now, now, "model.xml", "application/xml", model_xml.encode())
+        self.start_ns = time.time_ns()
+        self.flush()
+
+    def write(self, topic: str, payload: dict) -> None:
+        now = time.time_ns()
+        self.writer.add_message(self.channels[topic], log_time=now, data=json.dumps(payload).encode(), publish_time=now)
+
+    def flush(self) -> None:
+        self.writer.flush()
+        os.fsync(self.file.fileno())
+
+    def finish(self) -> None:
+        if self.file.closed:
+            return
+        self.writer.finish()
+        self.file.flush()
+        os.fsync(self.file.fileno())
+        self.file.close()

@@ -1,0 +1,92 @@
+"""Dataclass schemas: the top-level config, and checking a component's options.
+
+Each component class carries a `Config` dataclass. The config groups' YAML files list
+their component's schema first in their defaults (stored in Hydra's ConfigStore by
+`store_schemas`), so composition itself rejects unknown keys and wrong types. Lists of
+components (sensors, actuators) are checked here, at compile time, against the schema
+of the component each entry names.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf import errors as oc_errors
+
+from . import registry
+from .errors import ConfigKeyError, closest
+
+GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorithm": "algorithm", "engine": "engine"}
+
+
+@dataclasses.dataclass
+class TestConfig:
+    run: Optional[str] = None  # the run dir whose best individual to post-evaluate
+
+
+@dataclasses.dataclass
+class FarsaConfig:
+    seed: int = 1
+    action: str = "evolve"  # evolve | compile | test
+    test: TestConfig = dataclasses.field(default_factory=TestConfig)
+    robot: Any = None
+    task: Any = None
+    network: Any = None
+    algorithm: Any = None
+    engine: Any = None
+
+
+ACTIONS = ("evolve", "compile", "test")
+
+
+def store_schemas() -> None:
+    """Put the top-level schema and every group component's schema in the ConfigStore."""
+    store = ConfigStore.instance()
+    store.store(name="farsa_schema", node=FarsaConfig)
+    for group, kind in GROUP_KINDS.items():
+        for name in registry.available(kind):
+            store.store(group=group, name=f"{name}_schema", node=registry.lookup(kind, name).Config)
+
+
+def describe_error(err: Exception) -> str | None:
+    """One line for an OmegaConf error, naming the key; None if err is not one."""
+    if not isinstance(err, oc_errors.OmegaConfBaseException):
+        return None
+    key = getattr(err, "full_key", None) or ""
+    message = str(getattr(err, "msg", "") or err).splitlines()[0]
+    if isinstance(err, (oc_errors.ConfigAttributeError, oc_errors.ConfigKeyError)):
+        node = getattr(err, "parent_node", None)
+        leaf = key.rsplit(".", 1)[-1]
+        valid = list(node.keys()) if isinstance(node, DictConfig) else []
+        return f"unknown key '{key}'{closest(leaf, valid)}" + (f"; valid keys here: {', '.join(map(str, valid))}" if valid else "")
+    if isinstance(err, oc_errors.ValidationError):
+        return f"bad value for '{key}': {message}"
+    return f"{key}: {message}" if key else message
+
+
+def component_config(kind: str, entry: Any, where: str) -> tuple[type, DictConfig]:
+    """The component class an entry names, and the entry checked against its schema."""
+    if not isinstance(entry, (DictConfig, dict)) or "name" not in entry:
+        raise ConfigKeyError(f"{where}: each {kind} needs a 'name'; available: {', '.join(registry.available(kind))}")
+    cls = registry.lookup(kind, entry["name"])
+    schema = OmegaConf.structured(cls.Config)
+    # resolve while the entry is still attached to the whole config (interpolations)
+    given = OmegaConf.create(OmegaConf.to_container(entry, resolve=True) if isinstance(entry, DictConfig) else entry)
+    for key in given.keys():
+        if key not in schema:
+            raise ConfigKeyError(
+                f"unknown key '{where}.{key}' for {kind} '{entry['name']}'{closest(key, schema.keys())}; "
+                f"valid keys: {', '.join(map(str, schema.keys()))}"
+            )
+    try:
+        merged = OmegaConf.merge(schema, given)
+    except oc_errors.OmegaConfBaseException as err:
+        raise ConfigKeyError(f"{where}: {describe_error(err)}") from None
+    return cls, merged
+
+
+def as_list(value: Any) -> list:
+    return list(value) if isinstance(value, (list, ListConfig)) else [value]

@@ -1,0 +1,1 @@
+"""The iCub humanoid, derived from the official icub-models URDF."""

@@ -1,0 +1,20 @@
+"""Names and numbers of the iCub model, kept apart from any task logic."""
+
+URDF_MODEL = "iCubGenova01"  # a real-robot model: CAD inertias, not Gazebo placeholders
+
+TORSO_JOINTS = ("torso_pitch", "torso_roll", "torso_yaw")
+NECK_JOINTS = ("neck_pitch", "neck_roll", "neck_yaw")
+ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow", "wrist_prosup", "wrist_pitch", "wrist_yaw")
+LEFT_ARM_JOINTS = tuple(f"l_{j}" for j in ARM_JOINTS)
+RIGHT_ARM_JOINTS = tuple(f"r_{j}" for j in ARM_JOINTS)
+JOINTS = TORSO_JOINTS + NECK_JOINTS + LEFT_ARM_JOINTS + RIGHT_ARM_JOINTS
+
+HAND_FRAME_SITES = ("l_hand_dh_frame", "r_hand_dh_frame")
+PALM_SITES = ("l_palm", "r_palm")
+
+# Palm centre in the hand DH frame (metres). iKin puts the arm's end-effector at the palm
+# centre; the official hand mesh's median vertex lies within 2 cm of it.
+PALM_OFFSET = {"l": [0.0, 0.0, 0.0], "r": [0.0, 0.0, 0.0]}
+
+JOINT_DAMPING = 1.0  # N·m·s/rad; the URDF's 0.06 leaves the servos underdamped
+JOINT_ARMATURE = 0.01  # kg·m²; reflected motor inertia, keeps small links stable at 5 ms
