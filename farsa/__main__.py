@@ -106,7 +106,6 @@ def app(cfg: DictConfig) -> int:
     try:
         return run(cfg)
     except FarsaError as err:
-        log.error("%s", err)
         print(f"farsa: error: {err}", file=sys.stderr)
         sys.exit(2)
 

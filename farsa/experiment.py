@@ -126,14 +126,15 @@ class Experiment:
         frame = arena.attach(robot_mjcf)
         frame.pos = list(self.robot.cfg.base_pos)
         self.xml = arena.to_xml_string()
+        prefix = self.robot.prefix
         try:
-            model = mujoco.MjModel.from_xml_string(self.xml)
+            spec = mujoco.MjSpec.from_string(self.xml)
+            for body in spec.bodies:
+                if body.name.startswith(prefix):
+                    body.gravcomp = 1.0  # the servos hold posture instead of fighting gravity
+            model = spec.compile()
         except ValueError as err:
             raise FarsaError(f"MuJoCo could not compile the world: {str(err).splitlines()[0]}") from None
-        prefix = self.robot.prefix
-        for body in range(model.nbody):
-            if model.body(body).name.startswith(prefix):
-                model.body_gravcomp[body] = 1.0  # the servos hold posture, not fight gravity
         self.qpos0 = model.qpos0.copy()
         for joint in self.driven_joints:
             self.qpos0[model.joint(prefix + joint).qposadr[0]] = np.radians(self.posture.get(joint, 0.0))
@@ -156,13 +157,17 @@ class Experiment:
         return slices
 
     # -- evaluate -------------------------------------------------------------------
-    def evaluate(self, params: np.ndarray, trials: dict) -> tuple[np.ndarray, np.ndarray, dict]:
+    def evaluate(self, params: np.ndarray | None, trials: dict, controller=None) -> tuple[np.ndarray, np.ndarray, dict]:
         """Run P individuals on every trial at once.
+
+        controller, if given, replaces the network: a callable from (step, sensor values
+        (B, n_in)) to motor commands (B, n_out), for scripted behaviour on the same
+        sensors and actuators; params is then ignored and P is 1.
 
         Returns the fitness per individual (P,), per trial (P, T), and the task's details
         (each (P, T)).
         """
-        params = np.atleast_2d(params)
+        params = np.zeros((1, self.num_parameters)) if controller is not None else np.atleast_2d(params)
         individuals, count = len(params), len(next(iter(trials.values())))
         nsim = individuals * count
         engine = self.engine
@@ -174,12 +179,13 @@ class Experiment:
         engine.forward()
         for device in self.devices:
             device.reset(engine)
-        self.network.load(params, count)
+        if controller is None:
+            self.network.load(params, count)
         inputs = self._inputs
         for step in range(self.task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
                 sensor.read(engine, inputs[:, sl])
-            outputs = self.network.step(inputs)
+            outputs = self.network.step(inputs) if controller is None else controller(step, inputs)
             for actuator, sl in zip(self.actuators, self.actuator_slices):
                 actuator.write(engine, outputs[:, sl])
             engine.step()

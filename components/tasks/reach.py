@@ -41,6 +41,7 @@ class ReachConfig(ComponentConfig):
     trials: int = 400
     duration_s: float = 17.5
     control_hz: float = 25.0
+    crowding: str = "euclidean"  # euclidean | per_axis: how the training subset is spread
     jitter_diameter: float = 0.02  # m
     distance_scale: float = 0.04  # m, eq. 2
     success_distance: float = 0.05  # m, post-evaluation
@@ -69,13 +70,37 @@ def crowding_distance(points: np.ndarray) -> np.ndarray:
     return distance
 
 
-def crowding_subset(points: np.ndarray, count: int) -> np.ndarray:
-    """Indices of `count` points spread as evenly as possible: drop the most crowded, repeat."""
-    keep = np.arange(len(points))
-    while len(keep) > count:
-        distance = crowding_distance(points[keep])
-        keep = np.delete(keep, int(np.argmin(distance)))
-    return keep
+def crowding_subset(points: np.ndarray, count: int, method: str = "euclidean") -> np.ndarray:
+    """Indices of `count` points spread as evenly as possible: drop the most crowded, repeat.
+
+    per_axis: Deb's crowding distance, summed over the coordinates, as the paper says.
+    In 3-D it misses near-duplicates (its 400 of the 2304 targets keep a pair 2 mm apart,
+    no better than a random subset), so the default, euclidean, measures crowding by the
+    nearest neighbour in space and drops the member of the closest pair whose second
+    neighbour is closer (SPEA2's truncation, Zitzler et al. 2001): 42 mm apart at least.
+    """
+    if method == "per_axis":
+        keep = np.arange(len(points))
+        while len(keep) > count:
+            keep = np.delete(keep, int(np.argmin(crowding_distance(points[keep]))))
+        return keep
+    distance = np.linalg.norm(points[:, None] - points[None], axis=-1)
+    np.fill_diagonal(distance, np.inf)
+    nearest = distance.argmin(axis=1)
+    gap = distance[np.arange(len(points)), nearest]
+    alive = np.ones(len(points), dtype=bool)
+    for _ in range(len(points) - count):
+        i = int(np.argmin(gap))
+        j = int(nearest[i])
+        second_i, second_j = np.partition(distance[i], 1)[1], np.partition(distance[j], 1)[1]
+        drop = i if second_i < second_j else j
+        alive[drop] = False
+        distance[drop, :] = distance[:, drop] = np.inf
+        gap[drop] = np.inf
+        stale = np.flatnonzero(alive & (nearest == drop))
+        nearest[stale] = distance[stale].argmin(axis=1)
+        gap[stale] = distance[stale, nearest[stale]]
+    return np.flatnonzero(alive)
 
 
 def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarray:
@@ -122,7 +147,11 @@ class Reach(Component):
         self.hand_site = model.site(experiment.qualified(self.cfg.hand_site)).id
         self.target_mocap = model.body("target").mocapid[0]
         self.reachable_targets = self.palm_positions(experiment, self.grid_postures())
-        self.training_indices = crowding_subset(self.reachable_targets, min(self.cfg.trials, len(self.reachable_targets)))
+        if self.cfg.crowding not in ("euclidean", "per_axis"):
+            raise FarsaError(f"task.crowding must be euclidean or per_axis, got '{self.cfg.crowding}'")
+        self.training_indices = crowding_subset(
+            self.reachable_targets, min(self.cfg.trials, len(self.reachable_targets)), self.cfg.crowding
+        )
         self.training_targets = self.reachable_targets[self.training_indices]
 
     def grid_postures(self) -> dict[str, np.ndarray]:
