@@ -1,0 +1,108 @@
+"""The command line: compile, errors, sweeps, post-evaluation."""
+
+import json
+import pathlib
+
+import pytest
+from conftest import QUICK, ROOT, run_farsa
+
+from farsa.runread import RunRecord
+
+BASE = ["+robot=icub", "+task=reach"]
+
+
+def test_compile_prints_the_graph_and_exits_0(tmp_path):
+    result = run_farsa(BASE + ["action=compile"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    for expected in ["robot     icub", "engine", "relative_position", "size 3", "joint_velocity", "size 6",
+                     "hidden     4 x logistic", "free parameters: 46", "steady_state"]:
+        assert expected in out, expected
+    assert not list(tmp_path.glob("outputs/**/run.mcap"))  # nothing evolved
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("task.trails=3", "unknown key 'task.trails' (did you mean 'task.trials'?)"),
+        ("task.trials=abc", "bad value for 'task.trials'"),
+        ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: cmaes, steady_state"),
+        ("task.encodings.unsteady.sensors.0.name=sonar", "unknown sensor 'sonar'; available: relative_position"),
+        ("network.neuron=spiking", "unknown neuron 'spiking'; available: leaky_integrator, logistic, threshold"),
+        ("task.encodings.unsteady.actuators.0.joints=[torso_yaw,l_wrist_twist]",
+         "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),
+        ("task.encoding=stedy", "unknown task.encoding 'stedy' (did you mean 'steady'?)"),
+        ("action=evolv", "unknown action 'evolv' (did you mean 'evolve'?)"),
+    ],
+)
+def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):
+    result = run_farsa(BASE + ["action=compile", override], cwd=tmp_path)
+    assert result.returncode == 2
+    assert message in result.stderr
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
+
+
+def test_unknown_robot_lists_the_available_ones(tmp_path):
+    result = run_farsa(["+robot=icb", "+task=reach"], cwd=tmp_path)
+    assert result.returncode == 2
+    assert "unknown robot 'icb' (did you mean 'icub'?); available: icub" in result.stderr
+
+
+def test_missing_task_says_how_to_add_one(tmp_path):
+    result = run_farsa(["+robot=icub"], cwd=tmp_path)
+    assert result.returncode == 2 and "add +task=<name>" in result.stderr
+
+
+@pytest.mark.parametrize("launcher", [[], ["hydra/launcher=joblib"]])
+def test_sweep_of_2_jobs_gives_2_run_dirs_with_valid_logs(tmp_path, launcher):
+    result = run_farsa(["-m"] + BASE + QUICK + ["algorithm.generations=1", "task.encoding=steady,unsteady"] + launcher,
+                       cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    logs = sorted(tmp_path.glob("outputs/multirun/*/*/*/run.mcap"))
+    assert len(logs) == 2
+    encodings = set()
+    for log in logs:
+        record = RunRecord(log.parent)
+        assert len(record.generations) == 1 and record.post_evaluation["targets"] == 2304
+        assert record.best_genome().shape == (46,)
+        encodings.add(record.config.task.encoding)
+    assert encodings == {"steady", "unsteady"}
+
+
+def test_run_log_then_action_test_post_evaluates_the_best(tmp_path):
+    run_dir = tmp_path / "run"
+    result = run_farsa(BASE + QUICK + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    record = RunRecord(run_dir)
+    assert record.metadata["farsa.versions"]["mujoco"].startswith("4")
+    assert "encoding: unsteady" in record.metadata["farsa.config"]["yaml"]
+    gens = record.generations
+    assert [g["generation"] for g in gens] == [0, 1]
+    for key in ("best", "mean", "min", "std", "evaluations", "wall_s"):
+        assert key in gens[0]
+    assert gens[0]["evaluations"] == 40
+    logged = record.post_evaluation
+    assert 0.0 <= logged["reached_percent"] <= 100.0 and len(logged["distances_m"]) == 2304
+
+    again = run_farsa(BASE + QUICK + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert again.returncode == 2 and "already holds a run" in again.stderr
+
+    test_dir = tmp_path / "test"
+    tested = run_farsa(BASE + ["action=test", f"test.run={run_dir}", f"hydra.run.dir={test_dir}"], cwd=tmp_path)
+    assert tested.returncode == 0, tested.stderr[-2000:]
+    assert f"reached_percent {logged['reached_percent']:.4g}" in tested.stdout  # same individual, same targets
+    assert RunRecord(test_dir).post_evaluation["reached_percent"] == logged["reached_percent"]
+
+
+def test_action_test_without_a_run_is_a_clear_error(tmp_path):
+    result = run_farsa(BASE + ["action=test", f"test.run={tmp_path / 'nothing'}"], cwd=tmp_path)
+    assert result.returncode == 2 and "no run log at" in result.stderr
+
+
+def test_progress_line_has_generation_fitness_rate_and_eta(tmp_path):
+    result = run_farsa(BASE + QUICK + [f"hydra.run.dir={tmp_path / 'r'}"], cwd=tmp_path)
+    line = next(l for l in result.stdout.splitlines() if "gen 2/2" in l)
+    for part in ("best", "mean", "eval/s", "ETA"):
+        assert part in line
+    assert (tmp_path / "r" / "farsa.log").read_text().count("gen 2/2") == 1

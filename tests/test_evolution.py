@@ -1,0 +1,54 @@
+"""Algorithms and the evolution loop."""
+
+import numpy as np
+import pytest
+
+import farsa
+from farsa.components.algorithms.steady_state import SteadyStateGA, SteadyStateConfig
+
+QUICK = ["+robot=icub", "+task=reach", "task.trials=12", "task.duration_s=3"]
+
+
+def test_gene_decoding_and_mutation_rate():
+    ga = SteadyStateGA(SteadyStateConfig(parents=20, mutation_rate=0.05), 1000, np.random.SeedSequence(0))
+    np.testing.assert_allclose(ga.decode(np.array([0, 255, 51], dtype=np.uint8)), [5.0, -5.0, 3.0])
+    mutated = ga.mutate(ga.parents)
+    flipped = np.unpackbits(mutated ^ ga.parents).mean()
+    assert flipped == pytest.approx(0.05, abs=0.003)
+
+
+def test_offspring_that_beat_parents_replace_the_worst_parents():
+    ga = SteadyStateGA(SteadyStateConfig(parents=4), 3, np.random.SeedSequence(1))
+    ga.ask()
+    parents, offspring = ga.parents.copy(), ga.offspring.copy()
+    # parent fitness 10, 1, 5, 3; offspring 4, 0, 7, 2: offspring 2 and 0 beat parents 3 and 1
+    ga.tell(np.array([10, 1, 5, 3, 4, 0, 7, 2], dtype=float))
+    np.testing.assert_array_equal(ga.parents, np.stack([parents[0], offspring[2], parents[2], offspring[0]]))
+    assert ga.best_fitness == 10
+
+
+@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])
+def test_same_seed_same_fitness(algorithm):
+    overrides = QUICK + [f"algorithm={algorithm}", "algorithm.generations=2", "seed=7"]
+    first = farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)
+    second = farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)
+    assert [g["best"] for g in first["history"]] == [g["best"] for g in second["history"]]
+    np.testing.assert_array_equal(first["best_params"], second["best_params"])
+    other = farsa.compile(farsa.compose(overrides[:-1] + ["seed=8"])).evolve(post_evaluate=False)
+    assert [g["best"] for g in other["history"]] != [g["best"] for g in first["history"]]
+
+
+def test_thread_count_does_not_change_results():
+    runs = [farsa.compile(farsa.compose(QUICK + ["algorithm.generations=1", f"engine.threads={t}"])).evolve(post_evaluate=False)
+            for t in (1, 2)]
+    assert runs[0]["history"][0]["best"] == runs[1]["history"][0]["best"]
+
+
+@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])
+def test_short_evolution_raises_best_fitness(algorithm):
+    result = farsa.compile(farsa.compose(QUICK + [f"algorithm={algorithm}", "algorithm.generations=12"])).evolve(
+        post_evaluate=False)
+    best = [g["best"] for g in result["history"]]
+    mean = [g["mean"] for g in result["history"]]
+    assert max(best[-3:]) > best[0] * 1.2
+    assert np.mean(mean[-3:]) > mean[0]

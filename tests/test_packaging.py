@@ -1,0 +1,53 @@
+"""`python -m farsa` from a checkout, an editable install and a wheel install."""
+
+import shutil
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT, run_farsa
+
+COMPILE = ["+robot=icub", "+task=reach", "action=compile"]
+WHERE = "import farsa, farsa.conf, farsa.components, farsa.robots; print(farsa.__file__, farsa.conf.__file__)"
+
+
+def _where(cwd, env=None):
+    import os
+
+    out = subprocess.run([sys.executable, "-c", WHERE], cwd=cwd, capture_output=True, text=True,
+                         env={**os.environ, **(env or {})})
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_from_a_plain_checkout(tmp_path):
+    checkout = tmp_path / "checkout"
+    for folder in ("farsa", "conf", "components", "robots"):
+        shutil.copytree(ROOT / folder, checkout / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    assert str(checkout) in _where(checkout)
+    result = run_farsa(COMPILE, cwd=checkout)
+    assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr
+
+
+def test_from_the_editable_install(tmp_path):
+    where = _where(tmp_path)
+    assert str(ROOT / "farsa") in where and str(ROOT / "conf") in where
+    result = run_farsa(COMPILE, cwd=tmp_path)
+    assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr
+
+
+@pytest.mark.slow
+def test_from_a_wheel_install(tmp_path):
+    built = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path / "dist"), str(ROOT)],
+                           capture_output=True, text=True)
+    assert built.returncode == 0, built.stderr
+    wheel = next((tmp_path / "dist").glob("farsa-*.whl"))
+    target = tmp_path / "site"
+    installed = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+                               capture_output=True, text=True)
+    assert installed.returncode == 0, installed.stderr
+    assert (target / "farsa" / "conf" / "task" / "reach.yaml").is_file()
+    env = {"PYTHONPATH": str(target)}
+    assert str(target / "farsa" / "conf") in _where(tmp_path, env)
+    result = run_farsa(COMPILE, cwd=tmp_path, env=env)
+    assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr

@@ -1,0 +1,76 @@
+"""The registry: every component is usable, and plugins come in through entry points."""
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import farsa
+from farsa import registry
+from farsa.errors import UnknownComponentError
+
+
+def test_unknown_component_lists_the_available_ones():
+    with pytest.raises(UnknownComponentError, match="unknown sensor 'sonr'.*available: relative_position"):
+        registry.lookup("sensor", "sonr")
+
+
+@pytest.mark.parametrize("encoding", ["steady", "unsteady"])
+def test_every_device_of_every_task_runs_without_nan(encoding):
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=3", "task.duration_s=0.4",
+                                              f"task.encoding={encoding}"]))
+    seen = []
+
+    def random_motors(step, inputs):
+        seen.append(inputs.copy())
+        return np.random.default_rng(step).random((len(inputs), experiment.network.n_out))
+
+    fitness, per_trial, _ = experiment.evaluate(None, experiment.task.training_trials(np.random.default_rng(0)),
+                                                controller=random_motors)
+    assert per_trial.shape == (1, 3) and np.all(np.isfinite(per_trial))
+    inputs = np.array(seen)
+    assert inputs.shape == (10, 3, experiment.network.n_in)
+    assert np.all((inputs >= 0) & (inputs <= 1))
+    fitness, per_trial, _ = experiment.evaluate(np.zeros((2, experiment.num_parameters)),
+                                                experiment.task.training_trials(np.random.default_rng(0)))
+    assert fitness.shape == (2,) and np.all(np.isfinite(fitness))
+
+
+def test_every_registered_sensor_and_actuator_is_used_by_a_shipped_config():
+    cfg = farsa.compose(["+robot=icub", "+task=reach"])
+    used = {kind: {entry.name for encoding in cfg.task.encodings.values() for entry in encoding[f"{kind}s"]}
+            for kind in ("sensor", "actuator")}
+    assert used["sensor"] == set(registry.available("sensor"))
+    assert used["actuator"] == set(registry.available("actuator"))
+
+
+def _plugin(tmp_path, body):
+    (tmp_path / "farsa_plugin_demo.py").write_text(textwrap.dedent(body))
+    info = tmp_path / "farsa_plugin_demo-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: farsa-plugin-demo\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[farsa.components]\ndemo = farsa_plugin_demo\n")
+    return subprocess.run([sys.executable, "-c", "from farsa import registry; print(registry.available('sensor'))"],
+                          cwd=tmp_path, capture_output=True, text=True, env={"PYTHONPATH": str(tmp_path), "PATH": ""})
+
+
+def test_third_party_components_come_through_entry_points(tmp_path):
+    out = _plugin(tmp_path, """
+        from farsa.component import Sensor
+        from farsa.registry import register
+
+        @register("sensor", "demo_light")
+        class DemoLight(Sensor):
+            def read(self, sim, out):
+                out[:] = 0.5
+        """)
+    assert out.returncode == 0, out.stderr
+    assert "demo_light" in out.stdout and "relative_position" in out.stdout
+
+
+def test_a_broken_plugin_is_named(tmp_path):
+    out = _plugin(tmp_path, "raise ImportError('missing dependency xyz')\n")
+    assert out.returncode != 0
+    assert "plugin entry point 'demo = farsa_plugin_demo'" in out.stderr and "missing dependency xyz" in out.stderr
