@@ -20,6 +20,11 @@ class ComponentConfig:
     name: str = "???"
 
 
+@dataclasses.dataclass
+class DeviceConfig(ComponentConfig):
+    tag: str = ""  # a name for this device, for network circuits that refer to it
+
+
 class Component:
     Config: ClassVar[type] = ComponentConfig
     kind: ClassVar[str]

@@ -46,7 +46,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True) -
             trials = experiment.task.training_trials(trial_rng(seed, generation))
             fitness, per_trial, details = experiment.evaluate(params, trials)
             algorithm.tell(fitness)
-            experiment.task.end_generation(fitness, per_trial.shape[1])
+            experiment.task.end_generation(fitness, per_trial, details)
             stats = {
                 "generation": generation,
                 "best": float(fitness.max()),

@@ -74,10 +74,16 @@ class Experiment:
         self.sensor_slices = self._slices(self.sensors)
         self.actuator_slices = self._slices(self.actuators)
         network_cls, network_cfg = component_config("network", cfg.network, "network")
+        tags = {}
+        for kind, devices, slices in (("sensor", self.sensors, self.sensor_slices), ("actuator", self.actuators, self.actuator_slices)):
+            for device, sl in zip(devices, slices):
+                if device.cfg.tag:
+                    tags[device.cfg.tag] = (kind, list(range(sl.start, sl.stop)))
         self.network = network_cls(
             network_cfg,
             [f"{s.name}:{label}" for s in self.sensors for label in s.labels],
             [f"{a.name}:{label}" for a in self.actuators for label in a.labels],
+            tags,
         )
         self.num_parameters = self.network.num_parameters
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
@@ -132,6 +138,9 @@ class Experiment:
             for body in spec.bodies:
                 if body.name.startswith(prefix):
                     body.gravcomp = 1.0  # the servos hold posture instead of fighting gravity
+            for part in [self.task, *self.devices]:
+                if hasattr(part, "build_spec"):  # for what dm_control's MJCF schema cannot say
+                    part.build_spec(spec, lambda name: prefix + name)
             model = spec.compile()
         except ValueError as err:
             raise FarsaError(f"MuJoCo could not compile the world: {str(err).splitlines()[0]}") from None
@@ -143,7 +152,8 @@ class Experiment:
     def qualified(self, name: str) -> str:
         """A model element's full name: the robot's prefix if the robot has it."""
         prefixed = self.robot.prefix + name
-        for kind in (mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_BODY):
+        for kind in (mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR,
+                     mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_CAMERA, mujoco.mjtObj.mjOBJ_SENSOR, mujoco.mjtObj.mjOBJ_GEOM):
             if mujoco.mj_name2id(self.model, kind, prefixed) >= 0:
                 return prefixed
         return name

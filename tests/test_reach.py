@@ -69,12 +69,12 @@ def test_fitness_is_equation_2_and_incremental_threshold():
     expected[distance < 0.05] = 1.0  # inside the incremental threshold: the maximum
     np.testing.assert_allclose(per_trial[0], expected, atol=1e-6)
 
-    task.end_generation(np.array([0.7 * 4]), 4)  # mean trial fitness 0.7 > 0.6: shrink 20 %
+    task.end_generation(None, np.full((1, 4), 0.7), {})  # mean trial fitness 0.7 > 0.6: shrink 20 %
     assert task.threshold == pytest.approx(0.04)
-    task.end_generation(np.array([0.5 * 4]), 4)
+    task.end_generation(None, np.full((1, 4), 0.5), {})
     assert task.threshold == pytest.approx(0.04)
     task.threshold = 0.011
-    task.end_generation(np.array([4.0]), 4)  # 0.0088 < 1 cm: set to 0
+    task.end_generation(None, np.ones((1, 4)), {})  # 0.0088 < 1 cm: set to 0
     assert task.threshold == 0.0
 
 

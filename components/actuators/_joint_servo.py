@@ -7,11 +7,11 @@ from typing import Dict, List
 
 import numpy as np
 
-from farsa.component import Actuator, ComponentConfig
+from farsa.component import Actuator, DeviceConfig
 
 
 @dataclasses.dataclass
-class JointServoConfig(ComponentConfig):
+class JointServoConfig(DeviceConfig):
     joints: List[str] = dataclasses.field(default_factory=list)
     # clamp per joint, degrees; a joint not listed uses its URDF limits
     ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)

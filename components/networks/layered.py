@@ -5,6 +5,10 @@ weight and bias is a parameter in [-5, 5]; so is each hidden neuron's own parame
 (a leaky integrator's time constant). Parameters listed in `frozen` are set by hand
 and never evolved: they are not in the genome.
 
+`circuits` are hand-set sub-networks that are never evolved (the paper's neck reflex):
+a sensor's values feed an actuator's motor neurons directly, through fixed weights and
+biases. The devices a circuit uses stay out of the evolved layers.
+
 The forward pass runs on (P individuals, T trials) at once.
 """
 
@@ -23,15 +27,22 @@ from farsa.neuron import logistic
 
 
 @dataclasses.dataclass
+class CircuitConfig:
+    sensor: str = "???"  # the tag of the sensor that feeds it
+    actuator: str = "???"  # the tag of the actuator it drives
+    weights: List[List[float]] = dataclasses.field(default_factory=list)  # (sensor size, actuator size)
+    biases: List[float] = dataclasses.field(default_factory=list)  # (actuator size,)
+
+
+@dataclasses.dataclass
 class LayeredConfig(ComponentConfig):
     name: str = "layered"
     hidden: int = 4
     neuron: str = "logistic"  # the hidden neurons' type, from the neuron registry
     # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
-    # "b_out[k]", "alpha_hidden[j]", or "w_in_out[i,k]" for a direct sensor-motor link
+    # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
     frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
-    # direct sensor -> motor links as [sensor index, motor index] pairs (e.g. a reflex)
-    direct: List[List[int]] = dataclasses.field(default_factory=list)
+    circuits: List[CircuitConfig] = dataclasses.field(default_factory=list)
     # lesions: neuron label ("hidden.2") -> the value its output is clamped to
     clamp: Optional[Dict[str, float]] = None
 
@@ -40,19 +51,22 @@ class LayeredConfig(ComponentConfig):
 class Layered(Component):
     Config = LayeredConfig
 
-    def __init__(self, cfg, inputs: list[str], outputs: list[str]):
+    def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
         super().__init__(cfg)
         self.inputs, self.outputs = inputs, outputs
-        self.n_in, self.n_hidden, self.n_out = len(inputs), cfg.hidden, len(outputs)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
+        self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]
+        fixed_in = {i for c in self.circuits for i in c["inputs"]}
+        fixed_out = {k for c in self.circuits for k in c["outputs"]}
+        self.evolved_in = np.array([i for i in range(len(inputs)) if i not in fixed_in], dtype=int)
+        self.evolved_out = np.array([k for k in range(len(outputs)) if k not in fixed_out], dtype=int)
+        self.n_in, self.n_hidden, self.n_out = len(inputs), cfg.hidden, len(outputs)
         k = self.neuron.params_per_neuron
-        n_in, h, n_out = self.n_in, self.n_hidden, self.n_out
+        n_in, h, n_out = len(self.evolved_in), self.n_hidden, len(self.evolved_out)
         blocks = [("w_in_hidden", (n_in, h)), ("b_hidden", (h,))]
         if k:
             blocks.append(("alpha_hidden" if k == 1 else "params_hidden", (h, k) if k > 1 else (h,)))
-        blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out_full", (n_in, n_out)), ("b_out", (n_out,))]
-        if cfg.direct:
-            blocks.append(("w_direct", (len(cfg.direct),)))
+        blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out", (n_in, n_out)), ("b_out", (n_out,))]
         self.blocks, offset = {}, 0
         for block, shape in blocks:
             size = int(np.prod(shape))
@@ -72,13 +86,24 @@ class Layered(Component):
         self._clamp = self._parse_clamp(cfg.clamp or {})
 
     def _labels(self) -> list[str]:
-        labels = []
-        for block, (_, shape) in self.blocks.items():
-            if block == "w_direct":
-                labels += [f"w_in_out[{i},{k}]" for i, k in self.cfg.direct]
-            else:
-                labels += [f"{block}[{','.join(map(str, idx))}]" for idx in np.ndindex(*shape)]
-        return labels
+        return [f"{block}[{','.join(map(str, idx))}]" for block, (_, shape) in self.blocks.items()
+                for idx in np.ndindex(*shape)]
+
+    def _circuit(self, circuit, tags: dict) -> dict:
+        found = {}
+        for end, kind in (("sensor", "sensor"), ("actuator", "actuator")):
+            tag = circuit[end]
+            if tag not in tags or tags[tag][0] != kind:
+                known = [t for t, (k, _) in tags.items() if k == kind]
+                raise FarsaError(f"network.circuits: no {kind} tagged '{tag}'{closest(tag, known)}; tagged {kind}s: {', '.join(known) or 'none'}")
+            found[end] = tags[tag][1]
+        weights, biases = np.array(circuit.weights, dtype=float), np.array(circuit.biases, dtype=float)
+        shape = (len(found["sensor"]), len(found["actuator"]))
+        if weights.shape != shape or biases.shape != shape[1:]:
+            raise FarsaError(f"network.circuits {circuit.sensor}->{circuit.actuator}: weights must be {shape[0]}x{shape[1]} "
+                             f"and biases {shape[1]}, got {weights.shape} and {biases.shape}")
+        return {"inputs": found["sensor"], "outputs": found["actuator"], "weights": weights, "biases": biases,
+                "name": f"{circuit.sensor}->{circuit.actuator}"}
 
     def _parse_clamp(self, clamp: dict) -> list[tuple[str, int, float]]:
         parsed = []
@@ -111,9 +136,8 @@ class Layered(Component):
         if self.neuron.params_per_neuron:
             name = "alpha_hidden" if self.neuron.params_per_neuron == 1 else "params_hidden"
             self.hidden_params = block(name).reshape(len(full), 1, self.n_hidden, -1)
-        self.w_out = block("w_hidden_out") if self.n_hidden else block("w_in_out_full")
+        self.w_out = block("w_hidden_out") if self.n_hidden else block("w_in_out")
         self.b_out = block("b_out")[:, None, :]
-        self.w_direct = block("w_direct") if self.cfg.direct else None
         self.reset()
 
     def reset(self) -> None:
@@ -123,16 +147,20 @@ class Layered(Component):
     def step(self, sensors: np.ndarray) -> np.ndarray:
         """sensors (P*T, n_in) -> motor outputs (P*T, n_out), all in [0, 1]."""
         x = sensors.reshape(self.P, self.T, self.n_in)
+        evolved = x if not self.circuits else x[..., self.evolved_in]
         if self.n_hidden:
-            net = np.matmul(x, self.w_in_hidden) + self.b_hidden
+            net = np.matmul(evolved, self.w_in_hidden) + self.b_hidden
             self.hidden = self.neuron.activate(net, self.hidden, self.hidden_params)
             self._apply_clamp("hidden", self.hidden)
             net_out = np.matmul(self.hidden, self.w_out) + self.b_out
         else:
-            net_out = np.matmul(x, self.w_out) + self.b_out
-        for link, (i, k) in enumerate(self.cfg.direct):
-            net_out[..., k] += x[..., i] * self.w_direct[:, link, None]
-        self.motor = logistic(net_out)
+            net_out = np.matmul(evolved, self.w_out) + self.b_out
+        if self.circuits:
+            self.motor[..., self.evolved_out] = logistic(net_out)
+            for circuit in self.circuits:
+                self.motor[..., circuit["outputs"]] = logistic(x[..., circuit["inputs"]] @ circuit["weights"] + circuit["biases"])
+        else:
+            self.motor = logistic(net_out)
         self._apply_clamp("motor", self.motor)
         return self.motor.reshape(self.P * self.T, self.n_out)
 
@@ -145,10 +173,13 @@ class Layered(Component):
         return {
             "name": self.name,
             "layers": [
-                {"layer": "sensors", "size": self.n_in, "neuron": "input"},
+                {"layer": "sensors", "size": len(self.evolved_in), "neuron": "input"},
                 {"layer": "hidden", "size": self.n_hidden, "neuron": self.cfg.neuron},
-                {"layer": "motors", "size": self.n_out, "neuron": "logistic"},
+                {"layer": "motors", "size": len(self.evolved_out), "neuron": "logistic"},
             ],
+            "circuits": [{"circuit": c["name"], "inputs": len(c["inputs"]), "outputs": len(c["outputs"]),
+                          "frozen_weights": int(c["weights"].size), "frozen_biases": int(c["biases"].size)}
+                         for c in self.circuits],
             "parameters": {
                 block: int(self.free[sl].sum()) for block, (sl, _) in self.blocks.items()
             } | {"frozen": int((~self.free).sum())},

@@ -11,7 +11,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from farsa.component import ComponentConfig, Sensor
+from farsa.component import DeviceConfig, Sensor
 from farsa.errors import FarsaError
 from farsa.registry import register
 
@@ -19,7 +19,7 @@ AXES = ("x", "y", "z")
 
 
 @dataclasses.dataclass
-class RelativePositionConfig(ComponentConfig):
+class RelativePositionConfig(DeviceConfig):
     name: str = "relative_position"
     point: str = "target"  # the site sensed
     origin: str = "base"  # a site, or "base": the robot's root frame

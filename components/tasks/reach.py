@@ -198,10 +198,10 @@ class Reach(Component):
     worst_trial_fitness = 0.0
 
     # -- curriculum ---------------------------------------------------------------------
-    def end_generation(self, fitness: np.ndarray, trials_per_individual: int) -> None:
+    def end_generation(self, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> None:
         """Shrink the incremental threshold after a generation whose mean trial fitness passes."""
         rule = self.cfg.incremental_threshold
-        if self.threshold > 0 and np.mean(fitness) / trials_per_individual > rule.mean_trial_fitness_above:
+        if self.threshold > 0 and np.mean(per_trial) > rule.mean_trial_fitness_above:
             self.threshold *= 1.0 - rule.shrink
             if self.threshold < rule.zero_below:
                 self.threshold = 0.0

@@ -7,5 +7,5 @@ name: layered
 hidden: 4
 neuron: logistic  # logistic | leaky_integrator | threshold
 frozen: {}
-direct: []
+circuits: []  # hand-set sub-networks: {sensor: <tag>, actuator: <tag>, weights, biases}
 clamp: null

@@ -5,6 +5,7 @@ defaults:
 
 name: icub
 urdf_model: iCubGenova01
+right_hand: true  # five fingers from primitives (robots/icub/hand.py)
 base_pos: [0.0, 0.0, 0.0]
 # start posture, degrees; a joint no actuator drives is welded here
 posture:

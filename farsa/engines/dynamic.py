@@ -63,6 +63,13 @@ class DynamicEngine(Component):
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.site_xpos = self.batch.bind("site_xpos")
         self.failed = np.zeros(nsim, dtype=bool)
+        self._fields = {}
+
+    def field(self, name: str) -> np.ndarray:
+        """A live (nsim, ...) MjData field, bound on first use (sensordata, cam_xmat, ...)."""
+        if name not in self._fields:
+            self._fields[name] = self.batch.bind(name)
+        return self._fields[name]
 
     def reset(self, qpos0: np.ndarray) -> None:
         self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)

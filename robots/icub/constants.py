@@ -18,3 +18,8 @@ PALM_OFFSET = {"l": [0.0, 0.0, 0.0], "r": [0.0, 0.0, 0.0]}
 
 JOINT_DAMPING = 1.0  # N·m·s/rad; the URDF's 0.06 leaves the servos underdamped
 JOINT_ARMATURE = 0.01  # kg·m²; reflected motor inertia, keeps small links stable at 5 ms
+
+# The cyclopean eye at rest, in the robot's root frame (m): midway between the iCub's eyes,
+# which sit about 10 cm above and 5.5 cm in front of the neck's yaw axis.
+EYE_POSITION = (-0.065, 0.0, 0.342)
+EYE_FOVY = 60.0  # degrees

@@ -5,21 +5,39 @@ from __future__ import annotations
 import dataclasses
 from typing import Dict, List
 
+import mujoco
+import numpy as np
 from dm_control import mjcf
 
 from farsa.component import Component, ComponentConfig
 from farsa.registry import register
 
-from . import constants, model_builder
+from . import constants, hand, model_builder
 
 
 @dataclasses.dataclass
 class IcubConfig(ComponentConfig):
     name: str = "icub"
     urdf_model: str = constants.URDF_MODEL  # which icub-models robot to derive from
+    right_hand: bool = True
+    eye_camera: bool = True  # camera "eye" on the head, between the eyes  # the five-finger hand of robots/icub/hand.py
     base_pos: List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
     # start posture in degrees; joints not listed start (and, if undriven, stay) at 0
     posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+
+
+def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:
+    """Put camera `eye` on the head, looking straight ahead, from the head's pose at rest."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    head = data.body("head")
+    rotation = head.xmat.reshape(3, 3)
+    position = rotation.T @ (np.array(constants.EYE_POSITION) - head.xpos)
+    # at rest the robot faces -x: image right is the robot's right (+y), image up is +z
+    x_axis, y_axis = rotation.T @ np.array([0.0, 1.0, 0.0]), rotation.T @ np.array([0.0, 0.0, 1.0])
+    robot.find("body", "head").add("camera", name="eye", pos=position.round(6).tolist(),
+                                    xyaxes=np.concatenate([x_axis, y_axis]).round(6).tolist(), fovy=constants.EYE_FOVY)
 
 
 @register("robot", "icub")
@@ -29,7 +47,12 @@ class Icub(Component):
 
     def build(self) -> mjcf.RootElement:
         """A fresh MJCF tree of the derived model (the XML itself is cached)."""
-        return mjcf.from_xml_string(model_builder.cached_xml(self.cfg.urdf_model), model_dir="")
+        robot = mjcf.from_xml_string(model_builder.cached_xml(self.cfg.urdf_model), model_dir="")
+        if self.cfg.right_hand:
+            hand.add_right_hand(robot)
+        if self.cfg.eye_camera:
+            add_eye_camera(robot, model_builder.cached_xml(self.cfg.urdf_model))
+        return robot
 
     def describe(self) -> dict:
         return {"name": self.name, "model": f"icub-models {self.cfg.urdf_model} (CC BY-SA 4.0)"}

@@ -1,0 +1,38 @@
+"""Joint angles, each normalised over its range to [0, 1] (proprioception)."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.component import DeviceConfig, Sensor
+from farsa.registry import register
+
+
+@dataclasses.dataclass
+class JointPositionConfig(DeviceConfig):
+    name: str = "joint_position"
+    joints: List[str] = dataclasses.field(default_factory=list)
+
+
+@register("sensor", "joint_position")
+class JointPosition(Sensor):
+    Config = JointPositionConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size, self.labels = len(cfg.joints), list(cfg.joints)
+
+    def required_joints(self) -> list[str]:
+        return list(self.cfg.joints)
+
+    def bind(self, experiment) -> None:
+        joints = [experiment.model.joint(experiment.qualified(j)) for j in self.cfg.joints]
+        self.qpos_ids = np.array([j.qposadr[0] for j in joints])
+        limits = np.array([j.range for j in joints])
+        self.low, self.scale = limits[:, 0], 1.0 / (limits[:, 1] - limits[:, 0])
+
+    def read(self, sim, out) -> None:
+        np.multiply(sim.qpos[:, self.qpos_ids] - self.low, self.scale, out=out)

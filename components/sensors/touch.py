@@ -1,0 +1,45 @@
+"""Binary touch: 1 while the contact force inside a site exceeds a threshold.
+
+Each site gets a MuJoCo touch sensor, which sums the normal forces of the contacts
+inside the site's volume, whatever the robot touches.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.component import DeviceConfig, Sensor
+from farsa.registry import register
+
+
+@dataclasses.dataclass
+class TouchConfig(DeviceConfig):
+    name: str = "touch"
+    sites: List[str] = dataclasses.field(default_factory=list)
+    threshold: float = 0.01  # N
+
+
+@register("sensor", "touch")
+class Touch(Sensor):
+    Config = TouchConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size, self.labels = len(cfg.sites), list(cfg.sites)
+
+    def required_sites(self) -> list[str]:
+        return list(self.cfg.sites)
+
+    def build(self, world) -> None:
+        for site in self.cfg.sites:
+            world.robot.sensor.add("touch", name=f"touch_{site}", site=site)
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.adr = np.array([model.sensor(experiment.qualified(f"touch_{s}")).adr[0] for s in self.cfg.sites])
+
+    def read(self, sim, out) -> None:
+        np.greater(sim.field("sensordata")[:, self.adr], self.cfg.threshold, out=out)

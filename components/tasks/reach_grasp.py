@@ -1,0 +1,227 @@
+"""Reaching, grasping and lifting a ball with the iCub's right hand (Massera et al. 2014, section 5).
+
+Each trial puts a red ball at random inside one of four 4 cm squares on a table, runs
+300 control steps at 25 Hz, then removes the table for 10 more steps to see whether the
+ball is held. The fitness is eqs. 4-11, per trial
+
+    F_t = 0.3 D + 0.2 T + 0.2 O C + 0.3 Q + G,   F = sum_t F_t,
+
+with D = exp(-5 d) (d: palm centre to ball surface at step 300), T = min(n / 10, 1) (n:
+steps with palm contact), O the mean finger extension up to the first palm contact
+(step n0), C = sum_{s=nc}^{300} (1 - E_s) / (300 - nc) from the fifth palm contact (step
+nc; 0 if none), Q = min(f / 4, 1) (f: most fingers touching the ball at once), and G
+from the ball's vertical displacement o_z after the table is removed (metres).
+Contacts with the ball are read from MuJoCo contact sensors, so pressing the table
+does not count. The trial count follows the paper's curriculum.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Dict, List
+
+import mujoco
+import numpy as np
+
+from farsa.component import Component, ComponentConfig
+from farsa.errors import FarsaError
+from farsa.registry import register
+
+COMPONENTS = ("D", "T", "O", "C", "Q", "G")
+
+
+@dataclasses.dataclass
+class CurriculumConfig:
+    trials: List[int] = dataclasses.field(default_factory=lambda: [4, 8, 12, 16, 20, 24, 28])
+    # success rate an individual must reach to move from trials[i] to trials[i + 1]
+    advance_at: List[float] = dataclasses.field(default_factory=lambda: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
+
+
+@dataclasses.dataclass
+class ReachGraspConfig(ComponentConfig):
+    name: str = "reach_grasp"
+    control_hz: float = 25.0
+    trial_steps: int = 300
+    hold_steps: int = 10  # with the table removed
+    post_evaluation_trials: int = 100
+    ball_radius: float = 0.03  # m
+    ball_mass: float = 0.05  # kg
+    table_top: float = -0.05  # m, in the robot's root frame
+    table_centre: List[float] = dataclasses.field(default_factory=lambda: [-0.36, 0.0])
+    table_half_size: List[float] = dataclasses.field(default_factory=lambda: [0.18, 0.2, 0.02])
+    # centres of the four ball areas: 25 and 35 cm ahead, and 10 cm left and right at 30 cm
+    areas: List[List[float]] = dataclasses.field(default_factory=lambda: [[-0.25, 0.0], [-0.35, 0.0], [-0.30, -0.10], [-0.30, 0.10]])
+    area_side: float = 0.04
+    hand_site: str = "r_palm"
+    palm_geom: str = "r_palm_geom"
+    digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
+    success_drop: float = 0.05  # m: a held ball has fallen less than this after the table went
+    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    curriculum: CurriculumConfig = dataclasses.field(default_factory=CurriculumConfig)
+    sensors: List[Any] = dataclasses.field(default_factory=list)
+    actuators: List[Any] = dataclasses.field(default_factory=list)
+
+
+@register("task", "reach_grasp")
+class ReachGrasp(Component):
+    Config = ReachGraspConfig
+    worst_trial_fitness = 0.0
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        levels = cfg.curriculum
+        if len(levels.advance_at) != len(levels.trials) - 1:
+            raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
+        self.level = 0
+        self.trial_steps = cfg.trial_steps + cfg.hold_steps
+
+    @property
+    def trials(self) -> int:
+        return self.cfg.curriculum.trials[self.level]
+
+    # -- what the compiler asks -------------------------------------------------------
+    def devices(self):
+        return list(self.cfg.sensors), list(self.cfg.actuators)
+
+    def required_joints(self) -> list[str]:
+        return []
+
+    def required_sites(self) -> list[str]:
+        return [self.cfg.hand_site]
+
+    def build(self, world) -> None:
+        c = self.cfg
+        table = world.arena.worldbody.add("body", name="table", mocap=True,
+                                          pos=[*c.table_centre, c.table_top - c.table_half_size[2]])
+        table.add("geom", name="table", type="box", size=list(c.table_half_size), rgba=[0.6, 0.45, 0.3, 1],
+                  contype=3, conaffinity=3)
+        ball = world.arena.worldbody.add("body", name="ball", pos=[*c.areas[0], c.table_top + c.ball_radius])
+        ball.add("freejoint", name="ball")
+        ball.add("geom", name="ball", type="sphere", size=[c.ball_radius], mass=c.ball_mass, rgba=[0.9, 0.1, 0.1, 1],
+                 contype=3, conaffinity=3, condim=4, friction=[1.5, 0.02, 0.0001], solref=[0.01, 1],
+                 solimp=[0.95, 0.99, 0.001])
+        ball.add("site", name="ball", size=[0.005])
+
+    def build_spec(self, spec: mujoco.MjSpec, qualified) -> None:
+        """Contact sensors between the hand's parts and the ball (dm_control's MJCF has none)."""
+        found = [1, 0, 1]  # data "found", no reduction, one slot: the number of contacts
+        spec.add_sensor(name="ball_palm_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=qualified(self.cfg.palm_geom),
+                        reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
+        for digit, body in self.cfg.digits.items():
+            spec.add_sensor(name=f"ball_{digit}_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                            objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=qualified(body),
+                            reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.hand_site = model.site(experiment.qualified(self.cfg.hand_site)).id
+        self.ball_site = model.site("ball").id
+        self.ball_qpos = model.joint("ball").qposadr[0]
+        self.table_mocap = model.body("table").mocapid[0]
+        self.table_pos = np.array([*self.cfg.table_centre, self.cfg.table_top - self.cfg.table_half_size[2]])
+        self.palm_adr = model.sensor("ball_palm_contact").adr[0]
+        self.digit_adr = np.array([model.sensor(f"ball_{d}_contact").adr[0] for d in self.cfg.digits])
+        hands = [a for a in experiment.actuators if hasattr(a, "extension")]
+        if not hands:
+            raise FarsaError("task reach_grasp needs a hand actuator (hand_flexion) to measure finger extension")
+        self.hand = hands[0]
+
+    # -- trials -------------------------------------------------------------------------
+    def _balls(self, rng: np.random.Generator, count: int) -> np.ndarray:
+        c = self.cfg
+        area = np.asarray(c.areas)[np.arange(count) % len(c.areas)]  # areas in turn, so each gets its share
+        xy = area + rng.uniform(-c.area_side / 2, c.area_side / 2, size=(count, 2))
+        return np.column_stack([xy, np.full(count, c.table_top + c.ball_radius)])
+
+    def training_trials(self, rng: np.random.Generator) -> dict:
+        return {"ball": self._balls(rng, self.trials)}
+
+    def post_evaluation_trials(self) -> dict:
+        return {"ball": self._balls(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
+
+    def reset(self, sim, trials: dict, individuals: int) -> None:
+        balls = np.tile(trials["ball"], (individuals, 1))
+        sim.qpos[:, self.ball_qpos:self.ball_qpos + 3] = balls
+        sim.qpos[:, self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
+        sim.mocap_pos[:, self.table_mocap] = self.table_pos
+        n, steps = len(balls), self.cfg.trial_steps
+        self.start_z = balls[:, 2].copy()
+        self.extension = np.zeros((n, steps))
+        self.palm_contact = np.zeros((n, steps), dtype=bool)
+        self.digits_touching = np.zeros((n, steps), dtype=np.int8)
+        self.distance = np.zeros(n)
+
+    def step(self, sim, step: int) -> None:
+        if step < self.cfg.trial_steps:
+            sensordata = sim.field("sensordata")
+            self.extension[:, step] = self.hand.extension(sim)
+            self.palm_contact[:, step] = sensordata[:, self.palm_adr] > 0
+            self.digits_touching[:, step] = (sensordata[:, self.digit_adr] > 0).sum(axis=1)
+        if step == self.cfg.trial_steps - 1:
+            gap = sim.site_xpos[:, self.hand_site] - sim.site_xpos[:, self.ball_site]
+            self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
+            sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
+
+    def score(self, sim, trials: dict) -> tuple[np.ndarray, dict]:
+        components = fitness_components(self.distance, self.palm_contact, self.extension, self.digits_touching,
+                                        sim.site_xpos[:, self.ball_site, 2] - self.start_z)
+        fitness = 0.3 * components["D"] + 0.2 * components["T"] + 0.2 * components["O"] * components["C"] \
+            + 0.3 * components["Q"] + components["G"]
+        sensordata = sim.field("sensordata")
+        touching = (sensordata[:, self.palm_adr] > 0) | (sensordata[:, self.digit_adr] > 0).any(axis=1)
+        held = (components["o_z"] > -self.cfg.success_drop) & touching
+        return fitness, components | {"success": held.astype(float)}
+
+    # -- curriculum ---------------------------------------------------------------------
+    def end_generation(self, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> None:
+        """Add trials as soon as one individual holds the ball in enough of its trials."""
+        if self.level >= len(self.cfg.curriculum.advance_at):
+            return
+        best_rate = float(details["success"].mean(axis=1).max())
+        if best_rate >= self.cfg.curriculum.advance_at[self.level] - 1e-9:
+            self.level += 1
+
+    def curriculum_state(self) -> dict:
+        return {"trials": self.trials, "curriculum_level": self.level}
+
+    def report(self, details: dict) -> dict:
+        per_area = {}
+        count = len(details["success"])
+        for i in range(len(self.cfg.areas)):
+            per_area[f"area_{i}"] = float(100.0 * details["success"][np.arange(count) % len(self.cfg.areas) == i].mean())
+        return {
+            "trials": int(count),
+            "success_rate": float(details["success"].mean()),
+            "success_percent_by_area": per_area,
+        } | {f"mean_{k}": float(np.mean(details[k])) for k in COMPONENTS}
+
+    def describe(self) -> dict:
+        return {"name": self.name, "trial_steps": self.cfg.trial_steps, "hold_steps": self.cfg.hold_steps,
+                "control_hz": self.cfg.control_hz, "trials": self.trials, "areas": len(self.cfg.areas)}
+
+
+def fitness_components(distance, palm_contact, extension, digits_touching, o_z) -> dict:
+    """Eqs. 6-11 for B trials: distance (B,), per-step palm contact, extension and digit counts (B, 300)."""
+    steps = palm_contact.shape[1]
+    contacts_so_far = np.cumsum(palm_contact, axis=1)
+    # n0, nc: the 1-based steps of the first and fifth palm contact, or 300 if there is none
+    n0 = np.where(contacts_so_far[:, -1] >= 1, np.argmax(contacts_so_far >= 1, axis=1) + 1, steps)
+    nc = np.where(contacts_so_far[:, -1] >= 5, np.argmax(contacts_so_far >= 5, axis=1) + 1, steps)
+    s = np.arange(1, steps + 1)
+    opening = np.where(s <= n0[:, None], extension, 0.0).sum(axis=1) / n0
+    closing_sum = np.where(s >= nc[:, None], 1.0 - extension, 0.0).sum(axis=1)
+    closing = np.where(nc != steps, closing_sum / np.maximum(steps - nc, 1), 0.0)
+    lift = np.clip(0.5 + 0.5 * (o_z + 0.1) / 0.2, 0.0, 1.0)
+    lift = np.where(o_z <= -0.1, 0.0, np.where(o_z >= 0.1, 1.0, lift))
+    return {
+        "D": np.exp(-5.0 * distance),
+        "T": np.minimum(palm_contact.sum(axis=1) / 10.0, 1.0),
+        "O": opening,
+        "C": closing,
+        "Q": np.minimum(digits_touching.max(axis=1) / 4.0, 1.0),
+        "G": lift,
+        "o_z": o_z,
+        "n0": n0.astype(float),
+        "nc": nc.astype(float),
+    }
