@@ -94,6 +94,8 @@ def format_graph(graph: dict) -> str:
     lines += [f"  {a['name']:<20} size {a['size']:<3} {', '.join(a['labels'])}" for a in graph["actuators"]]
     lines.append("network   " + graph["network"]["name"])
     lines += [f"  {layer['layer']:<8} {layer['size']:>3} x {layer['neuron']}" for layer in graph["network"]["layers"]]
+    lines += [f"  circuit  {c['circuit']}: {c['inputs']} -> {c['outputs']}, hand-set, never evolved "
+              f"({c['frozen_weights']} weights, {c['frozen_biases']} biases)" for c in graph["network"].get("circuits", [])]
     lines.append("  parameters: " + ", ".join(f"{k} {v}" for k, v in graph["network"]["parameters"].items()))
     lines.append(f"free parameters: {graph['num_parameters']}")
     lines.append(f"algorithm {json.dumps(graph['algorithm'])}")

@@ -39,6 +39,7 @@ class Device(Component):
 
     size: int = 0
     labels: list[str]
+    fields: tuple[str, ...] = ()  # MjData fields read besides qpos/site_xpos (bound before the first step)
 
     def required_joints(self) -> list[str]:
         return []

@@ -60,9 +60,13 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True) -
             } | experiment.task.curriculum_state()
             history.append(stats)
             if runlog:
+                champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
                 runlog.write("/farsa/generation", stats)
-                runlog.write("/farsa/best", {"generation": generation, "fitness": algorithm.best_fitness,
-                                             "genome": algorithm.best_params.tolist()})
+                runlog.write("/farsa/best", {
+                    "generation": generation, "fitness": algorithm.best_fitness, "genome": algorithm.best_params.tolist(),
+                    "trials": {"fitness": per_trial[champion].round(6).tolist()}
+                    | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()},
+                })
                 runlog.flush()
             curriculum = " ".join(f"{k} {v:.4g}" for k, v in experiment.task.curriculum_state().items())
             progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], curriculum)

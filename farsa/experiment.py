@@ -181,7 +181,7 @@ class Experiment:
         individuals, count = len(params), len(next(iter(trials.values())))
         nsim = individuals * count
         engine = self.engine
-        engine.start(self.model, nsim)
+        engine.start(self.model, nsim, sorted({f for part in [self.task, *self.devices] for f in getattr(part, "fields", ())}))
         if self._inputs is None or len(self._inputs) != nsim:
             self._inputs = np.zeros((nsim, self.network.n_in))
         engine.reset(self.qpos0)

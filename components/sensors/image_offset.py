@@ -27,6 +27,7 @@ class ImageOffsetConfig(DeviceConfig):
 
 @register("sensor", "image_offset")
 class ImageOffset(Sensor):
+    fields = ("cam_xpos", "cam_xmat")
     Config = ImageOffsetConfig
 
     def __init__(self, cfg):

@@ -24,6 +24,7 @@ class TouchConfig(DeviceConfig):
 
 @register("sensor", "touch")
 class Touch(Sensor):
+    fields = ("sensordata",)
     Config = TouchConfig
 
     def __init__(self, cfg):

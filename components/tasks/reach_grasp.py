@@ -66,6 +66,7 @@ class ReachGraspConfig(ComponentConfig):
 class ReachGrasp(Component):
     Config = ReachGraspConfig
     worst_trial_fitness = 0.0
+    fields = ("sensordata",)
 
     def __init__(self, cfg):
         super().__init__(cfg)

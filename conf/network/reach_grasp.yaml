@@ -13,5 +13,5 @@ clamp: null
 circuits:
   - sensor: red_blob      # [horizontal, vertical] offset in the image, 0.5 = centred
     actuator: neck        # [neck_pitch, neck_yaw] velocities, 0.5 = still
-    weights: [[0.0, 8.0], [8.0, 0.0]]
-    biases: [-4.0, -4.0]  # -weight/2: no motion once the ball is centred
+    weights: [[0.0, -8.0], [8.0, 0.0]]
+    biases: [-4.0, 4.0]   # -weight/2: no motion once the ball is centred

@@ -29,7 +29,7 @@ curriculum:
 posture:
   torso_pitch: 0.0
   torso_yaw: 0.0
-  neck_pitch: -30.0
+  neck_pitch: -25.0
   neck_yaw: 0.0
   r_shoulder_pitch: -45.0
   r_shoulder_roll: 30.0

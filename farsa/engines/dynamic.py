@@ -51,8 +51,8 @@ class DynamicEngine(Component):
     def threads(self) -> int:
         return self.cfg.threads or os.cpu_count() or 1
 
-    def start(self, model: mujoco.MjModel, nsim: int) -> None:
-        """Allocate nsim simulations (reused while nsim stays the same)."""
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
+        """Allocate nsim simulations (reused while nsim stays the same), binding `fields` too."""
         if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
             return
         self.model, self.nsim = model, nsim
@@ -63,7 +63,7 @@ class DynamicEngine(Component):
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.site_xpos = self.batch.bind("site_xpos")
         self.failed = np.zeros(nsim, dtype=bool)
-        self._fields = {}
+        self._fields = {name: self.batch.bind(name) for name in fields}
 
     def field(self, name: str) -> np.ndarray:
         """A live (nsim, ...) MjData field, bound on first use (sensordata, cam_xmat, ...)."""

@@ -23,3 +23,4 @@ JOINT_ARMATURE = 0.01  # kg·m²; reflected motor inertia, keeps small links sta
 # which sit about 10 cm above and 5.5 cm in front of the neck's yaw axis.
 EYE_POSITION = (-0.065, 0.0, 0.342)
 EYE_FOVY = 60.0  # degrees
+EYE_TILT_DEG = 25.0  # the eyes' tilt (a joint on the real robot, fixed here), downward

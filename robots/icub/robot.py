@@ -34,8 +34,10 @@ def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:
     head = data.body("head")
     rotation = head.xmat.reshape(3, 3)
     position = rotation.T @ (np.array(constants.EYE_POSITION) - head.xpos)
-    # at rest the robot faces -x: image right is the robot's right (+y), image up is +z
-    x_axis, y_axis = rotation.T @ np.array([0.0, 1.0, 0.0]), rotation.T @ np.array([0.0, 0.0, 1.0])
+    # at rest the robot faces -x: image right is its right (+y); the eyes tilt down
+    tilt = np.radians(constants.EYE_TILT_DEG)
+    x_axis = rotation.T @ np.array([0.0, 1.0, 0.0])
+    y_axis = rotation.T @ np.array([-np.sin(tilt), 0.0, np.cos(tilt)])
     robot.find("body", "head").add("camera", name="eye", pos=position.round(6).tolist(),
                                     xyaxes=np.concatenate([x_axis, y_axis]).round(6).tolist(), fovy=constants.EYE_FOVY)
 

@@ -1,0 +1,155 @@
+"""The reach-grasp-lift task of paper section 5, and the physics it stands on."""
+
+import numpy as np
+import pytest
+from conftest import run_farsa
+
+import farsa
+from farsa import inverse_kinematics
+from farsa.components.tasks.reach_grasp import fitness_components
+from farsa.runread import RunRecord
+
+HOLD_5_S = "task.hold_steps=125"  # 5 s without the table: creep only shows after a few seconds
+
+
+@pytest.fixture(scope="module")
+def grasp_experiment():
+    return farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", HOLD_5_S]))
+
+
+def scripted_grasp(experiment, balls):
+    """Reach above the ball palm-down, descend, close the hand, lift: through the network's actuators."""
+    model = experiment.model
+    torso, arm, hand = experiment.actuators[:3]
+    joints = [experiment.qualified(j) for j in torso.cfg.joints + arm.cfg.joints]
+    qpos_ids = [model.joint(j).qposadr[0] for j in joints]
+    low, high = np.concatenate([torso.low, arm.low]), np.concatenate([torso.high, arm.high])
+    palm, down = experiment.qualified("r_palm"), np.array([0.0, 0.0, -1.0])
+    radius = experiment.task.cfg.ball_radius
+
+    def posture(target):
+        qpos, error = inverse_kinematics.solve(model, experiment.qpos0, palm, joints, target, down)
+        assert error < 1e-3, f"palm-down pose out of reach at {target}"
+        return (qpos[qpos_ids] - low) / (high - low)
+
+    plans = [[posture(b + [0, 0, radius + h]) for h in (0.06, 0.002, 0.12)] for b in balls]
+
+    def controller(step, inputs):
+        commands = np.full((len(inputs), experiment.network.n_out), 0.5)  # neck still
+        phase = 0 if step < 90 else 1 if step < 190 else 2
+        for i, plan in enumerate(plans):
+            commands[i, :9] = plan[phase]
+        commands[:, 9] = 0.0 if step < 150 else 1.0  # open, then close at the ball
+        return commands
+
+    return experiment.evaluate(None, {"ball": balls}, controller=controller)
+
+
+def test_scripted_grasp_lifts_ball(grasp_experiment):
+    task = grasp_experiment.task
+    corners = [(0, 0)] + [(sx * 0.02, sy * 0.02) for sx in (-1, 1) for sy in (-1, 1)]
+    balls = np.array([[x + dx, y + dy, task.cfg.table_top + task.cfg.ball_radius]
+                      for x, y in task.cfg.areas for dx, dy in corners])
+    _, per_trial, details = scripted_grasp(grasp_experiment, balls)
+    held_above_start = details["o_z"][0] > 0.05  # 5 s after the table went, still lifted
+    assert held_above_start.all(), f"dropped at {balls[~held_above_start]}"
+    assert details["success"][0].all()
+    assert (details["Q"][0] == 1).all() and (details["G"][0] == 1).all()
+    assert (per_trial[0] > 1.8).all()
+
+
+def test_15_sensors_10_actuators_and_the_frozen_reflex(grasp_experiment):
+    graph = grasp_experiment.describe()
+    layers = {layer["layer"]: layer for layer in graph["network"]["layers"]}
+    assert layers["sensors"]["size"] == 15 and layers["motors"]["size"] == 10
+    assert layers["hidden"] == {"layer": "hidden", "size": 7, "neuron": "leaky_integrator"}
+    assert graph["network"]["circuits"][0]["frozen_weights"] == 4 and graph["network"]["circuits"][0]["frozen_biases"] == 2
+    assert grasp_experiment.num_parameters == 15 * 7 + 7 + 7 + 7 * 10 + 10  # 199, see README
+
+
+def test_frozen_weights_are_unchanged_after_3_generations():
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "task.trial_steps=20",
+                                              "task.hold_steps=2", "algorithm.generations=3"]))
+    result = experiment.evolve(post_evaluate=False)
+    network, circuit = experiment.network, experiment.network.circuits[0]
+    np.testing.assert_array_equal(circuit["weights"], [[0.0, -8.0], [8.0, 0.0]])
+    np.testing.assert_array_equal(circuit["biases"], [-4.0, 4.0])
+    network.load(result["best_params"], 1)
+    inputs = np.random.default_rng(0).random((1, network.n_in))
+    neck = network.step(inputs)[0, circuit["outputs"]]
+    expected = 1 / (1 + np.exp(-(inputs[0, circuit["inputs"]] @ circuit["weights"] + circuit["biases"])))
+    np.testing.assert_allclose(neck, expected)
+
+
+def test_neck_reflex_centres_the_ball_in_the_image():
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "task.trial_steps=60", "task.hold_steps=0"]))
+    seen = []
+    step = experiment.network.step
+    experiment.network.step = lambda x: (seen.append(x[:, -2:].copy()), step(x))[1]
+    # all evolved weights 0 and motor biases such that the arm is held near its start (0.5 = mid-range)
+    balls = experiment.task._balls(np.random.default_rng(1), 4)
+    experiment.evaluate(np.zeros((1, experiment.num_parameters)), {"ball": balls})
+    start, end = np.abs(seen[0] - 0.5), np.abs(seen[-1] - 0.5)
+    assert end[:, 0].max() < 0.05 < start[:, 0].max()  # horizontally centred
+
+
+def _by_hand(distance, palm, extension, digits, o_z):
+    """Eqs. 6-11 written out step by step, as printed."""
+    steps = len(palm)
+    contact_steps = [s + 1 for s in range(steps) if palm[s]]
+    n0 = contact_steps[0] if contact_steps else steps
+    nc = contact_steps[4] if len(contact_steps) >= 5 else steps
+    D = np.exp(-5 * distance)
+    T = min(len(contact_steps) / 10, 1)
+    O = sum(extension[s - 1] for s in range(1, n0 + 1)) / n0
+    C = sum(1 - extension[s - 1] for s in range(nc, steps + 1)) / (steps - nc) if nc != steps else 0.0
+    Q = min(max(digits) / 4, 1)
+    G = 0.0 if o_z <= -0.1 else 1.0 if o_z >= 0.1 else 0.5 + (o_z + 0.1) / 0.2 * 0.5
+    return {"D": D, "T": T, "O": O, "C": C, "Q": Q, "G": G}
+
+
+def test_each_fitness_component_matches_a_hand_computed_value(grasp_experiment):
+    task = grasp_experiment.task
+    balls = np.array([[-0.25, 0.0, task.cfg.table_top + task.cfg.ball_radius], [-0.30, 0.10, task.cfg.table_top + task.cfg.ball_radius]])
+    _, per_trial, details = scripted_grasp(grasp_experiment, balls)
+    recorded = (task.distance, task.palm_contact, task.extension, task.digits_touching)  # the last trajectory
+    for i in range(2):
+        expected = _by_hand(recorded[0][i], recorded[1][i], recorded[2][i], recorded[3][i], details["o_z"][0, i])
+        for key, value in expected.items():
+            assert details[key][0, i] == pytest.approx(value, abs=1e-9), key
+        total = 0.3 * expected["D"] + 0.2 * expected["T"] + 0.2 * expected["O"] * expected["C"] + 0.3 * expected["Q"] + expected["G"]
+        assert per_trial[0, i] == pytest.approx(total)
+    # a trial with no contact at all: C = 0, O averages over all 300 steps, the ball dropped
+    rng = np.random.default_rng(0)
+    extension = rng.random((1, 300))
+    none = fitness_components(np.array([0.2]), np.zeros((1, 300), bool), extension, np.zeros((1, 300), int), np.array([-0.5]))
+    assert none["C"][0] == 0 and none["G"][0] == 0 and none["T"][0] == 0
+    assert none["O"][0] == pytest.approx(extension.mean())
+
+
+def test_curriculum_raises_the_trial_count_with_success():
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"]))
+    task = experiment.task
+    assert task.trials == 4 and task.curriculum_state() == {"trials": 4, "curriculum_level": 0}
+    task.end_generation(None, None, {"success": np.array([[1, 0, 0, 0], [1, 1, 0, 0]], float)})  # 50 %: up
+    assert task.trials == 8
+    task.end_generation(None, None, {"success": np.array([[1, 1, 1, 1, 0, 0, 0, 0]], float)})  # 50 % < 60 %
+    assert task.trials == 8
+    assert len(task.training_trials(np.random.default_rng(0))["ball"]) == 8
+    for _ in range(10):
+        task.end_generation(None, None, {"success": np.ones((1, task.trials))})
+    assert task.trials == 28
+
+
+def test_two_generation_run_writes_a_valid_log(tmp_path):
+    run_dir = tmp_path / "run"
+    result = run_farsa(["+robot=icub", "+task=reach_grasp", "algorithm.generations=2", "task.trial_steps=30",
+                        "task.post_evaluation_trials=8", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    record = RunRecord(run_dir)
+    assert [g["trials"] for g in record.generations] == [4, 4]
+    best = record.messages["/farsa/best"][-1]
+    assert len(best["genome"]) == 199
+    for key in ("D", "T", "O", "C", "Q", "G", "success"):
+        assert len(best["trials"][key]) == 4
+    assert 0.0 <= record.post_evaluation["success_rate"] <= 1.0 and record.post_evaluation["trials"] == 8
