@@ -142,6 +142,7 @@ class Experiment:
                 if hasattr(part, "build_spec"):  # for what dm_control's MJCF schema cannot say
                     part.build_spec(spec, lambda name: prefix + name)
             model = spec.compile()
+            self.xml = spec.to_xml()  # the whole world as compiled, gravity compensation and all
         except ValueError as err:
             raise FarsaError(f"MuJoCo could not compile the world: {str(err).splitlines()[0]}") from None
         self.qpos0 = model.qpos0.copy()
@@ -192,14 +193,33 @@ class Experiment:
         if controller is None:
             self.network.load(params, count)
         inputs = self._inputs
+        settle = getattr(self.task.cfg, "settle", None)
+        watch = settle is not None and settle.steps > 0
+        active = None  # the simulations still running; None: all
+        if watch:
+            joints = np.array([self.model.joint(self.qualified(j)).qposadr[0] for j in self.driven_joints])
+            still_limit = np.radians(settle.speed) * self.control_dt
+            still_for = np.zeros(nsim, dtype=np.int32)
+            previous = engine.qpos[:, joints].copy()
+        self.steps_run = 0
         for step in range(self.task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
                 sensor.read(engine, inputs[:, sl])
             outputs = self.network.step(inputs) if controller is None else controller(step, inputs)
             for actuator, sl in zip(self.actuators, self.actuator_slices):
                 actuator.write(engine, outputs[:, sl])
-            engine.step()
+            engine.step(active)
             self.task.step(engine, step)
+            self.steps_run += nsim if not watch or active is None else len(active)
+            if watch:
+                current = engine.qpos[:, joints]
+                still = np.abs(current - previous).max(axis=1) < still_limit
+                still_for = np.where(still, still_for + 1, 0)
+                previous[:] = current
+                moving = still_for < settle.steps
+                if not moving.any():
+                    break
+                active = None if moving.all() else np.flatnonzero(moving)
         per_trial, details = self.task.score(engine, trials)
         per_trial[engine.failed] = self.task.worst_trial_fitness
         per_trial = per_trial.reshape(individuals, count)

@@ -39,7 +39,7 @@ def test_same_seed_same_fitness(algorithm):
 
 
 def test_thread_count_does_not_change_results():
-    runs = [farsa.compile(farsa.compose(QUICK + ["algorithm.generations=1", f"engine.threads={t}"])).evolve(post_evaluate=False)
+    runs = [farsa.compile(farsa.compose(QUICK + ["algorithm.generations=1", "engine=dynamic", f"engine.threads={t}"])).evolve(post_evaluate=False)
             for t in (1, 2)]
     assert runs[0]["history"][0]["best"] == runs[1]["history"][0]["best"]
 

@@ -30,7 +30,8 @@ def _grid_commands(experiment, indices):
 
 
 def test_palm_reaches_every_target_at_its_grid_posture():
-    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.encoding=steady", "task.duration_s=4"]))
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.encoding=steady", "task.duration_s=4",
+                                              "engine=dynamic"]))
     targets = experiment.task.reachable_targets
     commands = _grid_commands(experiment, np.arange(len(targets)))
     _, per_trial, details = experiment.evaluate(None, {"targets": targets}, controller=lambda step, x: commands)

@@ -34,6 +34,14 @@ class IncrementalConfig:
 
 
 @dataclasses.dataclass
+class SettleConfig:
+    # a trial ends once every driven joint has moved slower than speed for `steps` control
+    # steps in a row ("up to 17.5 s" in the paper); steps: 0 runs every trial to the end
+    speed: float = 0.1  # deg/s
+    steps: int = 10
+
+
+@dataclasses.dataclass
 class ReachConfig(ComponentConfig):
     name: str = "reach"
     encoding: str = "unsteady"  # steady | unsteady
@@ -53,6 +61,7 @@ class ReachConfig(ComponentConfig):
     # start posture (degrees) of the driven joints; other joints keep the robot's posture
     posture: Dict[str, float] = dataclasses.field(default_factory=dict)
     incremental_threshold: IncrementalConfig = dataclasses.field(default_factory=IncrementalConfig)
+    settle: SettleConfig = dataclasses.field(default_factory=SettleConfig)
     encodings: Dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> {sensors, actuators}
 
 

@@ -74,7 +74,7 @@ class ReachGrasp(Component):
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
         self.level = 0
-        self.trial_steps = cfg.trial_steps + cfg.hold_steps
+        self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
 
     @property
     def trials(self) -> int:
@@ -154,12 +154,12 @@ class ReachGrasp(Component):
         self.distance = np.zeros(n)
 
     def step(self, sim, step: int) -> None:
-        if step < self.cfg.trial_steps:
+        if step < self.steps:
             sensordata = sim.field("sensordata")
             self.extension[:, step] = self.hand.extension(sim)
             self.palm_contact[:, step] = sensordata[:, self.palm_adr] > 0
             self.digits_touching[:, step] = (sensordata[:, self.digit_adr] > 0).sum(axis=1)
-        if step == self.cfg.trial_steps - 1:
+        if step == self.steps - 1:
             gap = sim.site_xpos[:, self.hand_site] - sim.site_xpos[:, self.ball_site]
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away

@@ -79,9 +79,10 @@ class DynamicEngine(Component):
     def forward(self) -> None:
         self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
 
-    def step(self) -> None:
+    def step(self, ids=None) -> None:
+        """One control step of the simulations `ids` (None: all); the others stay as they are."""
         try:
-            self.batch.step(nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
+            self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
         except mujoco.batch.SimulationError as err:
             # only the simulations that failed end; the task scores them as worst
             self.failed[err.ids] = True

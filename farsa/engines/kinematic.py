@@ -94,8 +94,9 @@ class KinematicEngine(Component):
         self.qvel[:] = 0
         self.failed[:] = False
 
-    def forward(self) -> None:
-        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, *self._arrays)
+    def forward(self, ids=None) -> None:
+        active = np.ones(self.nsim, dtype=np.bool_) if ids is None else np.isin(np.arange(self.nsim), ids)
+        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, active, *self._arrays)
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are."""
@@ -103,51 +104,48 @@ class KinematicEngine(Component):
             self.qpos[:, self.servo_qpos] = self.ctrl
         else:
             self.qpos[np.ix_(ids, self.servo_qpos)] = self.ctrl[ids]
-        self.forward()
+        self.forward(ids)
 
     def describe(self) -> dict:
         return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "batched numpy"}
 
 
-@numba.njit(parallel=True, cache=True, fastmath=False)
-def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, parent, body_pos, body_rot, mocap, joint_adr,
+@numba.njit(parallel=True, cache=True)
+def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, parent, body_pos, body_rot, mocap, joint_adr,
                         axis, anchor, site_body, site_pos):  # pragma: no cover - compiled
     nsim, nbody, nsite = qpos.shape[0], parent.shape[0], site_body.shape[0]
     for b in numba.prange(nsim):
+        if not active[b]:
+            continue
         for i in range(1, nbody):
             if mocap[i] >= 0:
-                for r in range(3):
-                    xpos[b, i, r] = mocap_pos[b, mocap[i], r]
-                    for c in range(3):
-                        xmat[b, i, r, c] = body_rot[i, r, c]
+                xpos[b, i, :] = mocap_pos[b, mocap[i], :]
+                xmat[b, i, :, :] = body_rot[i]
                 continue
             p = parent[i]
-            frame = np.empty((3, 3))
             for r in range(3):
                 xpos[b, i, r] = xpos[b, p, r] + xmat[b, p, r, 0] * body_pos[i, 0] + xmat[b, p, r, 1] * body_pos[i, 1] \
                     + xmat[b, p, r, 2] * body_pos[i, 2]
                 for c in range(3):
-                    frame[r, c] = xmat[b, p, r, 0] * body_rot[i, 0, c] + xmat[b, p, r, 1] * body_rot[i, 1, c] \
+                    xmat[b, i, r, c] = xmat[b, p, r, 0] * body_rot[i, 0, c] + xmat[b, p, r, 1] * body_rot[i, 1, c] \
                         + xmat[b, p, r, 2] * body_rot[i, 2, c]
-            if joint_adr[i] >= 0:
-                x, y, z = axis[i, 0], axis[i, 1], axis[i, 2]
-                angle = qpos[b, joint_adr[i]]
-                co, si = np.cos(angle), np.sin(angle)
-                t = 1.0 - co
-                turn = np.array(((t * x * x + co, t * x * y - si * z, t * x * z + si * y),
-                                 (t * x * y + si * z, t * y * y + co, t * y * z - si * x),
-                                 (t * x * z - si * y, t * y * z + si * x, t * z * z + co)))
-                before = frame.copy()
-                for r in range(3):
-                    for c in range(3):
-                        frame[r, c] = before[r, 0] * turn[0, c] + before[r, 1] * turn[1, c] + before[r, 2] * turn[2, c]
-                # a joint anchored off the body origin moves the origin as it turns
-                for r in range(3):
-                    for k in range(3):
-                        xpos[b, i, r] += (before[r, k] - frame[r, k]) * anchor[i, k]
+            if joint_adr[i] < 0:
+                continue
+            x, y, z = axis[i, 0], axis[i, 1], axis[i, 2]
+            angle = qpos[b, joint_adr[i]]
+            co, si = np.cos(angle), np.sin(angle)
+            t = 1.0 - co
+            t00, t01, t02 = t * x * x + co, t * x * y - si * z, t * x * z + si * y
+            t10, t11, t12 = t * x * y + si * z, t * y * y + co, t * y * z - si * x
+            t20, t21, t22 = t * x * z - si * y, t * y * z + si * x, t * z * z + co
             for r in range(3):
-                for c in range(3):
-                    xmat[b, i, r, c] = frame[r, c]
+                a0, a1, a2 = xmat[b, i, r, 0], xmat[b, i, r, 1], xmat[b, i, r, 2]
+                n0 = a0 * t00 + a1 * t10 + a2 * t20
+                n1 = a0 * t01 + a1 * t11 + a2 * t21
+                n2 = a0 * t02 + a1 * t12 + a2 * t22
+                # a joint anchored off the body origin moves the origin as it turns
+                xpos[b, i, r] += (a0 - n0) * anchor[i, 0] + (a1 - n1) * anchor[i, 1] + (a2 - n2) * anchor[i, 2]
+                xmat[b, i, r, 0], xmat[b, i, r, 1], xmat[b, i, r, 2] = n0, n1, n2
         for s in range(nsite):
             j = site_body[s]
             for r in range(3):

@@ -1,0 +1,181 @@
+"""`python -m farsa.bench [--quick] [--out FILE]`: throughput, as ratios measured side by side.
+
+For each case it measures, in the same run:
+- farsa: a whole evaluation (sensors, network, actuators, engine) of a batch;
+- raw: mujoco.batch stepping of the same compiled model, same batch and threads, with a
+  constant control (what MuJoCo alone costs);
+- loop: one individual at a time, a Python loop over dm_control's `physics.step`
+  computing the same network (how one would write it without farsa).
+
+x_real_time is simulated seconds per wall second. ratio_vs_raw and ratio_vs_loop are
+farsa's control steps per second over the baseline's. The machine is shared and noisy:
+compare ratios, not absolute times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from . import compile as compile_experiment
+from . import compose
+from .progress import duration
+
+PAPER_REACH_SIM_S = 5000 * 40 * 400 * 17.5  # generations x individuals x trials x seconds
+
+
+def _measure(function, repeats: int) -> float:
+    """The best wall time of `repeats` calls (the least disturbed by other load)."""
+    best = np.inf
+    for _ in range(repeats):
+        started = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - started)
+    return best
+
+
+def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, float, np.ndarray]:
+    """(control steps per second, simulated seconds per second, the controls applied) of farsa."""
+    params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
+    trials = experiment.task.training_trials(np.random.default_rng(1))
+    experiment.evaluate(params, trials)  # warm up: allocation, JIT
+    wall = _measure(lambda: experiment.evaluate(params, trials), repeats)
+    nominal = individuals * len(next(iter(trials.values()))) * experiment.task.trial_steps  # early-ended steps count as done
+    recorded, engine_step = [], experiment.engine.step
+
+    def recording_step(ids=None):
+        recorded.append(experiment.engine.ctrl.copy())
+        engine_step(ids)
+
+    experiment.engine.step = recording_step
+    experiment.evaluate(params, trials)
+    del experiment.engine.step
+    return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1)
+
+
+def _raw_rate(experiment, nsim: int, threads: int, steps: int, repeats: int, controls=None) -> float:
+    """Control steps per second of plain mujoco.batch stepping: a constant control (the start
+    posture), or `controls` (nsim, steps, nu) replayed."""
+    batch = mujoco.batch.Batch(experiment.model, nsim=nsim, nthread=threads)
+    qpos, ctrl = batch.bind("qpos"), batch.bind("ctrl")
+    substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
+    if controls is not None:
+        steps = controls.shape[1]
+
+    def run():
+        batch.reset()
+        qpos[:] = experiment.qpos0
+        ctrl[:] = experiment.qpos0[experiment.model.jnt_qposadr[experiment.model.actuator_trnid[:, 0]]]
+        for step in range(steps):
+            if controls is not None:
+                ctrl[:] = controls[:, step]
+            batch.step(nstep=substeps)
+
+    return nsim * steps / _measure(run, repeats)
+
+
+def _loop_rate(experiment, steps: int) -> float:
+    """Control steps per second of one individual at a time over dm_control's Physics."""
+    from dm_control.mujoco import Physics
+
+    physics = Physics.from_xml_string(experiment.xml)
+    network = experiment.network
+    rng = np.random.default_rng(0)
+    w1 = rng.uniform(-5, 5, (network.n_in, max(network.n_hidden, 1)))
+    w2 = rng.uniform(-5, 5, (max(network.n_hidden, 1), network.n_out))
+    actuated = experiment.model.jnt_qposadr[experiment.model.actuator_trnid[:, 0]]
+    substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
+    site = experiment.model.nsite - 1
+
+    def run():
+        with physics.reset_context():
+            physics.data.qpos[:] = experiment.qpos0
+        for _ in range(steps):
+            # the same work per step as farsa's: read sensors, the network, then the motors
+            inputs = np.resize(physics.data.site_xpos[site], network.n_in)
+            hidden = 1 / (1 + np.exp(-(inputs @ w1)))
+            motors = 1 / (1 + np.exp(-(hidden @ w2)))
+            physics.data.ctrl[:] = physics.data.qpos[actuated] + 0.01 * (np.resize(motors, len(actuated)) - 0.5)
+            physics.step(nstep=substeps)
+
+    return steps / _measure(run, 2)
+
+
+CASES = {
+    # name: (overrides, individuals); "+early-end": trials end once the arm is still, and the
+    # steps they skip count as done, since the results do not change (tests/test_engines.py)
+    "reach-kinematic": (["+robot=icub", "+task=reach", "engine=kinematic", "task.settle.steps=0"], 40),
+    "reach-kinematic+early-end": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
+    "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
+    "reach-dynamic+early-end": (["+robot=icub", "+task=reach", "engine=dynamic"], 40),
+    "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
+}
+
+
+def run(quick: bool) -> list[dict]:
+    cores = os.cpu_count() or 1
+    rows = []
+    for case, (overrides, individuals) in CASES.items():
+        trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
+        extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
+        if quick:
+            extra += ["task.duration_s=6"] if case.startswith("reach-") else ["task.trial_steps=60"]
+        for threads in sorted({1, cores}):
+            thread_key = "engine.threads" if "dynamic" in case else None
+            cfg_overrides = overrides + extra + ([f"{thread_key}={threads}"] if thread_key else [])
+            if not thread_key:
+                import numba
+
+                numba.set_num_threads(threads)
+            experiment = compile_experiment(compose(cfg_overrides))
+            nsim = individuals * len(next(iter(experiment.task.training_trials(np.random.default_rng(1)).values())))
+            steps_per_s, x_real_time, controls = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
+            physics = experiment if "dynamic" in case else compile_experiment(compose(cfg_overrides + ["engine=dynamic"]))
+            raw = _raw_rate(physics, nsim, threads, 20 if quick else 60, repeats=2)
+            loop = _loop_rate(physics, 100 if quick else 400)
+            row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
+                   "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2)}
+            if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
+                row["ratio_vs_replay"] = round(steps_per_s / _raw_rate(physics, nsim, threads, 0, 1, controls), 3)
+            rows.append(row)
+            print(_row(rows[-1]), flush=True)
+    return rows
+
+
+def _row(row: dict) -> str:
+    replay = f"{row['ratio_vs_replay']:>16.3f}" if "ratio_vs_replay" in row else f"{'-':>16}"
+    return (f"{row['case']:<26}{row['batch']:>7}{row['threads']:>8}{row['x_real_time']:>14,.0f}"
+            f"{row['ratio_vs_raw']:>14.3f}{row['ratio_vs_loop']:>15.1f}{replay}")
+
+
+def budget(rows: list[dict]) -> list[str]:
+    lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
+    for row in rows:
+        if row["case"].startswith("reach-"):
+            lines.append(f"  {row['case']:<26} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
+    return lines
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m farsa.bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="small batches and short trials: under a minute")
+    parser.add_argument("--out", help="write the rows as JSON to this file")
+    args = parser.parse_args(argv)
+    print(f"{'case':<26}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
+          f"{'ratio_vs_replay':>16}")
+    rows = run(args.quick)
+    print("\n".join(budget(rows)))
+    if args.out:
+        with open(args.out, "w") as stream:
+            json.dump(rows, stream, indent=1)
+        print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,64 @@
+"""The kinematic and dynamic engines, and early trial end."""
+
+import mujoco
+import numpy as np
+import pytest
+
+import farsa
+
+REACH = ["+robot=icub", "+task=reach", "task.trials=24"]
+
+
+def test_kinematic_frames_match_mujoco_for_any_joint_angles():
+    experiment = farsa.compile(farsa.compose(REACH))
+    model, engine = experiment.model, experiment.engine
+    engine.start(model, 64)
+    rng = np.random.default_rng(3)
+    engine.qpos[:] = rng.uniform(model.jnt_range[:, 0], model.jnt_range[:, 1], size=(64, model.nq))
+    engine.mocap_pos[:] = rng.normal(size=engine.mocap_pos.shape)
+    engine.forward()
+    data = mujoco.MjData(model)
+    for i in range(64):
+        data.qpos[:], data.mocap_pos[:] = engine.qpos[i], engine.mocap_pos[i]
+        mujoco.mj_kinematics(model, data)
+        np.testing.assert_allclose(engine.site_xpos[i], data.site_xpos, atol=1e-12)
+
+
+def test_engines_agree_on_targets_and_palm_positions():
+    kinematic = farsa.compile(farsa.compose(REACH + ["task.encoding=steady"]))
+    dynamic = farsa.compile(farsa.compose(REACH + ["task.encoding=steady", "engine=dynamic"]))
+    np.testing.assert_allclose(kinematic.task.reachable_targets, dynamic.task.reachable_targets, atol=1e-12)
+    params = np.random.default_rng(0).uniform(-5, 5, (4, 46))
+    trials = kinematic.task.training_trials(np.random.default_rng(1))
+    _, _, k = kinematic.evaluate(params, trials)
+    _, _, d = dynamic.evaluate(params, trials)
+    # ideal servos against servos with 5 ms physics: the final palms agree to a few millimetres
+    assert np.abs(k["distance"] - d["distance"]).max() < 0.005
+
+
+def test_kinematic_engine_refuses_a_task_with_contacts():
+    with pytest.raises(farsa.errors.FarsaError, match="engine=kinematic .* engine=dynamic"):
+        experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "engine=kinematic"]))
+        experiment.evaluate(np.zeros((1, experiment.num_parameters)), experiment.task.training_trials(np.random.default_rng(0)))
+
+
+@pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
+def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
+    def restless(step, inputs):  # full speed, alternating direction: never still
+        return np.full((len(inputs), 6), 1.0 if (step // 5) % 2 else 0.0)
+
+    results = []
+    for steps in (0, 10):
+        experiment = farsa.compile(farsa.compose(REACH + [f"engine={engine}", f"task.settle.steps={steps}", "task.duration_s=3"]))
+        _, per_trial, details = experiment.evaluate(None, experiment.task.training_trials(np.random.default_rng(0)),
+                                                    controller=restless)
+        results.append((per_trial, details["distance"], experiment.steps_run))
+    np.testing.assert_array_equal(results[0][0], results[1][0])
+    assert results[0][2] == results[1][2]
+
+
+def test_early_end_stops_trials_that_settle():
+    experiment = farsa.compile(farsa.compose(REACH + ["task.duration_s=3"]))
+    hold = lambda step, inputs: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
+    experiment.evaluate(None, experiment.task.training_trials(np.random.default_rng(0)), controller=hold)
+    assert experiment.steps_run == 24 * 10  # 10 still steps, then every trial ended
