@@ -9,7 +9,8 @@ defaults:
 seed: 1
 action: evolve  # evolve | compile | test
 test:
-  run: null  # action=test: the run dir whose best individual is post-evaluated
+  run: null     # action=test: the run dir whose best individual is post-evaluated
+  engine: null  # action=test: another engine to post-evaluate on (kinematic | dynamic)
 
 hydra:
   job:

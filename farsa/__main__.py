@@ -71,7 +71,10 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     if not cfg.test.run:
         raise FarsaError("action=test needs test.run=<run dir of an earlier run>")
     record = RunRecord(cfg.test.run)
-    experiment = Experiment(record.config)
+    run_cfg = record.config
+    if cfg.test.engine:
+        run_cfg.engine = engine_config(cfg.test.engine)
+    experiment = Experiment(run_cfg)
     report = experiment.post_evaluate(record.best_genome())
     print(f"post-evaluation of {record.path}: {summary(report)}")
     runlog = RunLog(run_dir / "run.mcap", resolved_yaml(record.config), [f"test.run={cfg.test.run}"])
@@ -80,6 +83,21 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     finally:
         runlog.finish()
     return 0
+
+
+def engine_config(name: str) -> DictConfig:
+    """The shipped YAML option of the engine group called name."""
+    import importlib.resources
+
+    from .config import CONFIG_MODULE, groups
+    from .errors import closest
+
+    options = groups()["engine"]
+    if name not in options:
+        raise FarsaError(f"unknown engine '{name}'{closest(name, options)}; available: {', '.join(options)}")
+    cfg = OmegaConf.create((importlib.resources.files(CONFIG_MODULE) / "engine" / f"{name}.yaml").read_text())
+    cfg.pop("defaults", None)
+    return cfg
 
 
 def format_graph(graph: dict) -> str:

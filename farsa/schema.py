@@ -25,6 +25,7 @@ GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorith
 @dataclasses.dataclass
 class TestConfig:
     run: Optional[str] = None  # the run dir whose best individual to post-evaluate
+    engine: Optional[str] = None  # post-evaluate on this engine instead of the run's own
 
 
 @dataclasses.dataclass

@@ -26,8 +26,9 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
     [
         ("task.trails=3", "unknown key 'task.trails' (did you mean 'task.trials'?)"),
         ("task.trials=abc", "bad value for 'task.trials'"),
-        ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: cmaes, steady_state"),
-        ("task.encodings.unsteady.sensors.0.name=sonar", "unknown sensor 'sonar'; available: relative_position"),
+        ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: cmaes, reach_grasp, steady_state"),
+        ("task.encodings.unsteady.sensors.0.name=sonar",
+         "unknown sensor 'sonar'; available: image_offset, joint_position, relative_position, touch"),
         ("network.neuron=spiking", "unknown neuron 'spiking'; available: leaky_integrator, logistic, threshold"),
         ("task.encodings.unsteady.actuators.0.joints=[torso_yaw,l_wrist_twist]",
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),

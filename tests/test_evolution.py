@@ -46,9 +46,15 @@ def test_thread_count_does_not_change_results():
 
 @pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])
 def test_short_evolution_raises_best_fitness(algorithm):
-    result = farsa.compile(farsa.compose(QUICK + [f"algorithm={algorithm}", "algorithm.generations=12"])).evolve(
-        post_evaluate=False)
-    best = [g["best"] for g in result["history"]]
+    overrides = ["+robot=icub", "+task=reach", "task.trials=20", "task.duration_s=5", f"algorithm={algorithm}"]
+    first = farsa.compile(farsa.compose(overrides + ["algorithm.generations=1"]))
+    start = first.evolve(post_evaluate=False)
+    experiment = farsa.compile(farsa.compose(overrides + ["algorithm.generations=30"]))
+    result = experiment.evolve(post_evaluate=False)
+    assert result["history"][0]["best"] == start["history"][0]["best"]  # the same first generation
+    # the best individual after 30 generations against the first generation's, on all 2304 targets
+    before = experiment.post_evaluate(start["best_params"])["fitness"]
+    after = experiment.post_evaluate(result["best_params"])["fitness"]
+    assert after > 1.3 * before
     mean = [g["mean"] for g in result["history"]]
-    assert max(best[-3:]) > best[0] * 1.2
-    assert np.mean(mean[-3:]) > mean[0]
+    assert np.mean(mean[-3:]) > 2 * mean[0]

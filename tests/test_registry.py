@@ -13,14 +13,21 @@ from farsa.errors import UnknownComponentError
 
 
 def test_unknown_component_lists_the_available_ones():
-    with pytest.raises(UnknownComponentError, match="unknown sensor 'sonr'.*available: relative_position"):
+    with pytest.raises(UnknownComponentError, match="unknown sensor 'sonr'.*available: image_offset, joint_position"):
         registry.lookup("sensor", "sonr")
 
 
-@pytest.mark.parametrize("encoding", ["steady", "unsteady"])
-def test_every_device_of_every_task_runs_without_nan(encoding):
-    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=3", "task.duration_s=0.4",
-                                              f"task.encoding={encoding}"]))
+SHIPPED = {
+    "reach-steady": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=steady"],
+    "reach-unsteady": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=unsteady"],
+    "reach-dynamic": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "engine=dynamic"],
+    "reach_grasp": ["+task=reach_grasp", "task.curriculum.trials=[3,6,9,12,15,18,21]", "task.trial_steps=8", "task.hold_steps=2"],
+}
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_device_of_every_task_runs_without_nan(name):
+    experiment = farsa.compile(farsa.compose(["+robot=icub"] + SHIPPED[name]))
     seen = []
 
     def random_motors(step, inputs):
@@ -31,7 +38,7 @@ def test_every_device_of_every_task_runs_without_nan(encoding):
                                                 controller=random_motors)
     assert per_trial.shape == (1, 3) and np.all(np.isfinite(per_trial))
     inputs = np.array(seen)
-    assert inputs.shape == (10, 3, experiment.network.n_in)
+    assert inputs.shape == (experiment.task.trial_steps, 3, experiment.network.n_in)
     assert np.all((inputs >= 0) & (inputs <= 1))
     fitness, per_trial, _ = experiment.evaluate(np.zeros((2, experiment.num_parameters)),
                                                 experiment.task.training_trials(np.random.default_rng(0)))
@@ -39,9 +46,10 @@ def test_every_device_of_every_task_runs_without_nan(encoding):
 
 
 def test_every_registered_sensor_and_actuator_is_used_by_a_shipped_config():
-    cfg = farsa.compose(["+robot=icub", "+task=reach"])
-    used = {kind: {entry.name for encoding in cfg.task.encodings.values() for entry in encoding[f"{kind}s"]}
-            for kind in ("sensor", "actuator")}
+    reach, grasp = farsa.compose(["+robot=icub", "+task=reach"]), farsa.compose(["+robot=icub", "+task=reach_grasp"])
+    lists = {kind: [e for encoding in reach.task.encodings.values() for e in encoding[f"{kind}s"]] + list(grasp.task[f"{kind}s"])
+             for kind in ("sensor", "actuator")}
+    used = {kind: {entry.name for entry in entries} for kind, entries in lists.items()}
     assert used["sensor"] == set(registry.available("sensor"))
     assert used["actuator"] == set(registry.available("actuator"))
 
