@@ -8,11 +8,15 @@ defaults:
 
 seed: 1
 action: evolve  # evolve | compile | test
+resume: false   # true: continue the run in hydra.run.dir from its checkpoint
 test:
   run: null     # action=test: the run dir whose best individual is post-evaluated
   engine: null  # action=test: another engine to post-evaluate on (kinematic | dynamic)
 
 hydra:
+  callbacks:
+    sweep_report:
+      _target_: farsa.sweep_report.SweepReport
   job:
     name: farsa
     chdir: false

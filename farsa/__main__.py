@@ -12,13 +12,18 @@ import os
 import pathlib
 import sys
 
+import shutil
+
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from . import registry, schema
 from .config import compose, first_of_sweeps
 from .errors import FarsaError
+from .evolution import Interrupted
+from .sweep_report import FAILED_JOBS, MARKER
 
 log = logging.getLogger("farsa")
 
@@ -54,11 +59,48 @@ def run(cfg: DictConfig) -> int:
     if cfg.action == "compile":
         print(format_graph(experiment.describe()))
         return 0
-    if (run_dir / "run.mcap").exists():
-        raise FarsaError(f"{run_dir} already holds a run; choose another hydra.run.dir")
-    result = experiment.evolve(run_dir, overrides=overrides)
-    log.info("run log: %s", run_dir / "run.mcap")
-    return 0 if result else 1
+    if cfg.resume:
+        check_resumable(run_dir, cfg)
+    elif (run_dir / "run.mcap").exists():
+        raise FarsaError(f"{run_dir} already holds a run; resume it with resume=true, or choose another hydra.run.dir")
+    try:
+        experiment.evolve(run_dir, overrides=overrides, resume=cfg.resume)
+    except Interrupted as stop:
+        log.warning("%s", stop)
+        print(f"farsa: {stop} hydra.run.dir={run_dir}", file=sys.stderr)
+        sys.exit(128 + stop.signum)
+    log.info("run log: %s", run_dir)
+    return 0
+
+
+# keys that may change on resume: they do not change results
+RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine")
+
+
+def _flatten(tree, prefix="") -> dict:
+    if isinstance(tree, dict):
+        out = {}
+        for key, value in tree.items():
+            out |= _flatten(value, f"{prefix}{key}.")
+        return out
+    return {prefix[:-1]: tree}
+
+
+def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
+    from .checkpoint import load
+    from .config import resolved_yaml
+
+    _, meta = load(run_dir)
+    before = _flatten(OmegaConf.to_container(OmegaConf.create(meta["config"])))
+    now = _flatten(OmegaConf.to_container(OmegaConf.create(resolved_yaml(cfg))))
+    changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k) and k not in RESUMABLE_CHANGES)
+    if changed:
+        shown = ", ".join(f"{k} ({before.get(k)!r} -> {now.get(k)!r})" for k in changed[:4])
+        raise FarsaError(f"cannot resume {run_dir}: the config differs on {shown}; only "
+                         f"{', '.join(RESUMABLE_CHANGES[:1] + RESUMABLE_CHANGES[2:3])} may change")
+    done = meta["generation"] + 1
+    if done >= int(cfg.algorithm.generations):
+        raise FarsaError(f"{run_dir} already finished {done} generations; raise algorithm.generations to go on")
 
 
 def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
@@ -121,13 +163,41 @@ def format_graph(graph: dict) -> str:
     return "\n".join(lines)
 
 
+def _discard_half_made(run_dir: pathlib.Path) -> None:
+    """Remove a run dir this job made and wrote no results into (only Hydra's files)."""
+    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra", "farsa.log"}:
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
 @hydra.main(version_base="1.3", config_path="pkg://farsa.conf", config_name="config")
 def app(cfg: DictConfig) -> int:
+    hydra_cfg = HydraConfig.get()
+    run_dir = pathlib.Path(hydra_cfg.runtime.output_dir)
+    if hydra_cfg.mode == RunMode.MULTIRUN:
+        try:  # one failing job must not stop the sweep: record it, go on, report at the end
+            return run(cfg)
+        except (Exception, SystemExit) as err:
+            log.exception("job failed: %s", err)
+            (run_dir / MARKER).write_text(f"{type(err).__name__}: {err}\n")
+            return 1
     try:
         return run(cfg)
     except FarsaError as err:
+        if not cfg.resume:
+            _discard_half_made(run_dir)
         print(f"farsa: error: {err}", file=sys.stderr)
         sys.exit(2)
+
+
+def _check_resume_target(overrides: list[str]) -> None:
+    """Before Hydra makes any dir: resume=true needs hydra.run.dir naming a run with a checkpoint."""
+    from .checkpoint import NAME
+
+    given = [o.split("=", 1)[1] for o in overrides if o.startswith("hydra.run.dir=")]
+    if not given:
+        raise FarsaError("resume=true needs hydra.run.dir=<the run dir to continue>")
+    if not (pathlib.Path(given[0]) / NAME).is_file():
+        raise FarsaError(f"nothing to resume at {given[0]}: no {NAME} there")
 
 
 def main() -> None:
@@ -137,11 +207,15 @@ def main() -> None:
         registry.load_builtins()
         schema.store_schemas()
         if overrides is not None:
-            compose(first_of_sweeps(overrides))  # fail fast, with one clear line
+            cfg = compose(first_of_sweeps(overrides))  # fail fast, with one clear line
+            if cfg.resume:
+                _check_resume_target(overrides)
     except FarsaError as err:
         print(f"farsa: error: {err}", file=sys.stderr)
         sys.exit(2)
     app()
+    if FAILED_JOBS:
+        sys.exit(1)
 
 
 if __name__ == "__main__":

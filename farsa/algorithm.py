@@ -22,6 +22,10 @@ class Algorithm(Component, abc.ABC):
         self.best_params: np.ndarray | None = None  # best individual of the last generation
         self.best_fitness = -np.inf
 
+    @staticmethod
+    def validate(cfg) -> None:
+        """Raise a FarsaError for settings out of range (called at compile time)."""
+
     @abc.abstractmethod
     def ask(self) -> np.ndarray:
         """(P, n) parameters to evaluate."""
@@ -29,6 +33,14 @@ class Algorithm(Component, abc.ABC):
     @abc.abstractmethod
     def tell(self, fitness: np.ndarray) -> None:
         """Fitness (P,) of what ask() gave."""
+
+    @abc.abstractmethod
+    def state(self) -> tuple[dict[str, np.ndarray], dict]:
+        """Everything needed to continue bit for bit: arrays, and JSON-able values."""
+
+    @abc.abstractmethod
+    def restore(self, arrays: dict[str, np.ndarray], meta: dict) -> None:
+        """Continue from what state() returned (in a fresh instance with the same seed)."""
 
     def describe(self) -> dict:
         return {"name": self.name, "generations": self.cfg.generations}

@@ -25,3 +25,9 @@ def closest(word: str, options) -> str:
     """' (did you mean X?)' for the closest of options, or ''."""
     match = difflib.get_close_matches(str(word), [str(o) for o in options], n=1, cutoff=0.5)
     return f" (did you mean '{match[0]}'?)" if match else ""
+
+
+def require(ok: bool, key: str, rule: str, value) -> None:
+    """Raise a FarsaError naming the key, the rule and the value given, unless ok."""
+    if not ok:
+        raise FarsaError(f"{key} must be {rule}, got {value!r}")

@@ -7,12 +7,15 @@ a run is reproducible whatever the batch size or thread count.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import pathlib
+import signal
 import time
 
 import numpy as np
 
+from . import checkpoint
 from .config import resolved_yaml
 from .progress import Progress
 from .runlog import RunLog
@@ -26,50 +29,74 @@ def trial_rng(seed: int, generation: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(TRIAL_STREAM, generation)))
 
 
-def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True) -> dict:
-    """Evolve for algorithm.generations; log to run_dir/run.mcap if run_dir is given."""
+class Interrupted(Exception):
+    """SIGINT or SIGTERM arrived; the run stopped after a checkpoint."""
+
+    def __init__(self, signum: int):
+        super().__init__(f"stopped by {signal.Signals(signum).name}; resume with resume=true")
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _stop_on_signals():
+    """Turn SIGINT/SIGTERM into a flag checked between generations (the safe point)."""
+    received = []
+    handler = lambda signum, frame: received.append(signum)  # noqa: E731
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield received
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+
+
+def _log_path(run_dir: pathlib.Path) -> pathlib.Path:
+    """run.mcap, or for a resumed run the next run.partNN.mcap: a finished file is never reopened."""
+    first = run_dir / "run.mcap"
+    if not first.exists():
+        return first
+    part = 1
+    while (run_dir / f"run.part{part:02d}.mcap").exists():
+        part += 1
+    return run_dir / f"run.part{part:02d}.mcap"
+
+
+def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, resume: bool = False) -> dict:
+    """Evolve for algorithm.generations, logging and checkpointing into run_dir if given."""
     cfg = experiment.cfg
     seed = int(cfg.seed)
     algorithm = experiment.make_algorithm(np.random.SeedSequence(seed, spawn_key=(ALGORITHM_STREAM,)))
     generations = int(experiment.algorithm_cfg.generations)
+    history, start = [], 0
+    run_dir = pathlib.Path(run_dir) if run_dir is not None else None
+    if resume:
+        arrays, meta = checkpoint.load(run_dir)
+        algorithm.restore(arrays, meta["algorithm"])
+        experiment.task.restore_curriculum(meta["task"])
+        history, start = meta["history"], meta["generation"] + 1
+        log.info("resuming %s at generation %d", run_dir, start + 1)
     runlog = None
     if run_dir is not None:
-        runlog = RunLog(pathlib.Path(run_dir) / "run.mcap", resolved_yaml(cfg), list(overrides), experiment.xml)
-    history, result = [], {}
+        runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml)
+    result = {}
     try:
-        progress = Progress(generations)
-        log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,
-                 experiment.algorithm_cfg.name, experiment.task.name)
-        for generation in range(generations):
-            started = time.perf_counter()
-            params = algorithm.ask()
-            trials = experiment.task.training_trials(trial_rng(seed, generation))
-            fitness, per_trial, details = experiment.evaluate(params, trials)
-            algorithm.tell(fitness)
-            experiment.task.end_generation(fitness, per_trial, details)
-            stats = {
-                "generation": generation,
-                "best": float(fitness.max()),
-                "mean": float(fitness.mean()),
-                "min": float(fitness.min()),
-                "std": float(fitness.std()),
-                "evaluations": int(fitness.size),
-                "trials_per_individual": int(per_trial.shape[1]),
-                "unstable_trials": int(details["unstable"].sum()),
-                "wall_s": round(time.perf_counter() - started, 4),
-            } | experiment.task.curriculum_state()
-            history.append(stats)
-            if runlog:
-                champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
-                runlog.write("/farsa/generation", stats)
-                runlog.write("/farsa/best", {
-                    "generation": generation, "fitness": algorithm.best_fitness, "genome": algorithm.best_params.tolist(),
-                    "trials": {"fitness": per_trial[champion].round(6).tolist()}
-                    | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()},
-                })
-                runlog.flush()
-            curriculum = " ".join(f"{k} {v:.4g}" for k, v in experiment.task.curriculum_state().items())
-            progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], curriculum)
+        with _stop_on_signals() as received:
+            progress = Progress(generations, start)
+            log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,
+                     experiment.algorithm_cfg.name, experiment.task.name)
+            for generation in range(start, generations):
+                stats = _generation(experiment, algorithm, seed, generation, runlog)
+                history.append(stats)
+                if run_dir is not None:
+                    arrays, algorithm_meta = algorithm.state()
+                    checkpoint.save(run_dir, arrays, {"generation": generation, "algorithm": algorithm_meta,
+                                                      "task": experiment.task.curriculum_state(), "history": history,
+                                                      "config": resolved_yaml(cfg)})
+                curriculum = " ".join(f"{k} {v:.4g}" for k, v in experiment.task.curriculum_state().items())
+                progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], curriculum)
+                if received:
+                    log.warning("stopping after generation %d: %s", generation + 1, signal.Signals(received[0]).name)
+                    raise Interrupted(received[0])
         result = {"history": history, "best_params": algorithm.best_params, "best_fitness": algorithm.best_fitness}
         if post_evaluate:
             report = experiment.post_evaluate(algorithm.best_params)
@@ -81,6 +108,36 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True) -
         if runlog:
             runlog.finish()
     return result
+
+
+def _generation(experiment, algorithm, seed: int, generation: int, runlog) -> dict:
+    started = time.perf_counter()
+    params = algorithm.ask()
+    trials = experiment.task.training_trials(trial_rng(seed, generation))
+    fitness, per_trial, details = experiment.evaluate(params, trials)
+    algorithm.tell(fitness)
+    experiment.task.end_generation(fitness, per_trial, details)
+    stats = {
+        "generation": generation,
+        "best": float(fitness.max()),
+        "mean": float(fitness.mean()),
+        "min": float(fitness.min()),
+        "std": float(fitness.std()),
+        "evaluations": int(fitness.size),
+        "trials_per_individual": int(per_trial.shape[1]),
+        "unstable_trials": int(details["unstable"].sum()),
+        "wall_s": round(time.perf_counter() - started, 4),
+    } | experiment.task.curriculum_state()
+    if runlog:
+        champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
+        runlog.write("/farsa/generation", stats)
+        runlog.write("/farsa/best", {
+            "generation": generation, "fitness": algorithm.best_fitness, "genome": algorithm.best_params.tolist(),
+            "trials": {"fitness": per_trial[champion].round(6).tolist()}
+            | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()},
+        })
+        runlog.flush()
+    return stats
 
 
 def summary(report: dict) -> str:

@@ -87,6 +87,7 @@ class Experiment:
         )
         self.num_parameters = self.network.num_parameters
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
+        self.algorithm_cls.validate(self.algorithm_cfg)
         self.task.bind(self)
         for device in self.devices:
             device.bind(self)
@@ -221,7 +222,7 @@ class Experiment:
                     break
                 active = None if moving.all() else np.flatnonzero(moving)
         per_trial, details = self.task.score(engine, trials)
-        per_trial[engine.failed] = self.task.worst_trial_fitness
+        per_trial[engine.failed | ~np.isfinite(per_trial)] = self.task.worst_trial_fitness
         per_trial = per_trial.reshape(individuals, count)
         details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
         details["unstable"] = engine.failed.reshape(individuals, count).copy()

@@ -1,60 +1,67 @@
-"""Reading a run back: its config, its generations and its best genomes."""
+"""Reading a run back: its config, its generations and its best genomes.
+
+A run's log is run.mcap, plus run.part01.mcap, ... for each resume, read in order. A
+file torn by a kill (no summary, a partial last record) is read record by record up to
+the tear.
+"""
 
 from __future__ import annotations
 
 import json
 import pathlib
+import struct
 
 import numpy as np
-from mcap.reader import NonSeekingReader, make_reader
 from omegaconf import DictConfig, OmegaConf
 
 from .errors import FarsaError
 
 
+def log_parts(run_dir: pathlib.Path) -> list[pathlib.Path]:
+    """run.mcap then run.part01.mcap, run.part02.mcap, ...: one per start of the run."""
+    return [p for p in [run_dir / "run.mcap"] + sorted(run_dir.glob("run.part[0-9][0-9].mcap")) if p.is_file()]
+
+
+def read_records(path: pathlib.Path):
+    """Every record of an MCAP file in order; a torn tail ends the sequence, silently."""
+    from mcap.exceptions import McapError
+    from mcap.stream_reader import StreamReader
+
+    with open(path, "rb") as stream:
+        try:
+            yield from StreamReader(stream, validate_crcs=True).records
+        except (McapError, EOFError, ValueError, struct.error):
+            return  # a kill cut the last record short: everything before it is good
+
+
 class RunRecord:
     def __init__(self, run_dir):
         self.dir = pathlib.Path(run_dir)
-        self.path = self.dir / "run.mcap"
-        if not self.path.is_file():
-            raise FarsaError(f"no run log at {self.path}; point test.run at a run dir made by `python -m farsa`")
+        self.parts = log_parts(self.dir)
+        if not self.parts:
+            raise FarsaError(f"no run log at {self.dir / 'run.mcap'}; point test.run at a run dir made by `python -m farsa`")
+        self.path = self.parts[0]
         self.metadata: dict[str, dict] = {}
         self.messages: dict[str, list[dict]] = {}
-        with open(self.path, "rb") as stream:
-            try:
-                self._read(make_reader(stream))
-            except Exception:
-                # a killed run has no summary: read what was flushed, record by record
-                stream.seek(0)
-                self.metadata, self.messages = {}, {}
-                self._read(NonSeekingReader(stream), tolerate_tear=True)
+        self.torn: list[pathlib.Path] = []
+        for part in self.parts:
+            self._read(part)
 
-    def _read(self, reader, tolerate_tear: bool = False) -> None:
-        try:
-            for record in reader.iter_metadata():
-                self.metadata[record.name] = dict(record.metadata)
-        except Exception:
-            if not tolerate_tear:
-                raise
-        if tolerate_tear:
-            return self._read_linear(reader)
-        for _, channel, message in reader.iter_messages():
-            self.messages.setdefault(channel.topic, []).append(json.loads(message.data))
+    def _read(self, path: pathlib.Path) -> None:
+        from mcap.records import Channel, DataEnd, Footer, Message, Metadata
 
-    def _read_linear(self, reader) -> None:
-        from mcap.records import Channel, Message, Metadata
-
-        channels = {}
-        try:
-            for record in reader.iter_records():
-                if isinstance(record, Channel):
-                    channels[record.id] = record.topic
-                elif isinstance(record, Message):
-                    self.messages.setdefault(channels[record.channel_id], []).append(json.loads(record.data))
-                elif isinstance(record, Metadata):
-                    self.metadata[record.name] = dict(record.metadata)
-        except Exception:  # the torn tail: keep everything before it
-            pass
+        channels, complete = {}, False
+        for record in read_records(path):
+            if isinstance(record, Channel):
+                channels[record.id] = record.topic
+            elif isinstance(record, Message):
+                self.messages.setdefault(channels[record.channel_id], []).append(json.loads(record.data))
+            elif isinstance(record, Metadata):
+                self.metadata.setdefault(record.name, dict(record.metadata))
+            elif isinstance(record, (DataEnd, Footer)):
+                complete = True
+        if not complete:
+            self.torn.append(path)
 
     @property
     def config(self) -> DictConfig:
@@ -62,12 +69,17 @@ class RunRecord:
             raise FarsaError(f"{self.path} holds no farsa.config metadata; is it a farsa run log?")
         return OmegaConf.create(self.metadata["farsa.config"]["yaml"])
 
+    def _by_generation(self, topic: str) -> list[dict]:
+        # a resume redoes the generation a kill interrupted: keep its last record
+        latest = {m["generation"]: m for m in self.messages.get(topic, [])}
+        return [latest[g] for g in sorted(latest)]
+
     @property
     def generations(self) -> list[dict]:
-        return self.messages.get("/farsa/generation", [])
+        return self._by_generation("/farsa/generation")
 
     def best_genome(self, generation: int | None = None) -> np.ndarray:
-        best = self.messages.get("/farsa/best", [])
+        best = self._by_generation("/farsa/best")
         if not best:
             raise FarsaError(f"{self.path} has no best individual yet (no generation finished)")
         chosen = best[-1] if generation is None else next((b for b in best if b["generation"] == generation), None)

@@ -32,6 +32,7 @@ class TestConfig:
 class FarsaConfig:
     seed: int = 1
     action: str = "evolve"  # evolve | compile | test
+    resume: bool = False
     test: TestConfig = dataclasses.field(default_factory=TestConfig)
     robot: Any = None
     task: Any = None

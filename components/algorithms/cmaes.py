@@ -2,6 +2,10 @@
 
 The best individual is the best sample of a generation, not the distribution mean: on
 the reach task the mean post-evaluates far worse than the samples.
+
+pycma's state is only picklable, and checkpoints never hold pickles; pycma is
+deterministic for a seed, so the checkpoint keeps every generation's fitness and a
+resume replays ask/tell with them (milliseconds per generation, no evaluation).
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ with warnings.catch_warnings():
 
 from farsa.algorithm import Algorithm
 from farsa.component import ComponentConfig
+from farsa.errors import require
 from farsa.registry import register
 
 
@@ -34,6 +39,13 @@ class CmaesConfig(ComponentConfig):
 class Cmaes(Algorithm):
     Config = CmaesConfig
 
+    @staticmethod
+    def validate(cfg) -> None:
+        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        require(cfg.population >= 2, "algorithm.population", "at least 2", cfg.population)
+        require(cfg.sigma0 > 0, "algorithm.sigma0", "positive", cfg.sigma0)
+        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
+
     def __init__(self, cfg, num_parameters, seed):
         super().__init__(cfg, num_parameters, seed)
         r = cfg.weight_range
@@ -44,6 +56,7 @@ class Cmaes(Algorithm):
             {"popsize": cfg.population, "bounds": [-r, r], "seed": cma_seed, "verbose": -9},
         )
         self.samples = None
+        self.fitness_history: list[np.ndarray] = []
 
     def ask(self) -> np.ndarray:
         self.samples = np.array(self.es.ask())
@@ -51,10 +64,19 @@ class Cmaes(Algorithm):
 
     def tell(self, fitness) -> None:
         fitness = np.asarray(fitness, dtype=float)
+        self.fitness_history.append(fitness.copy())
         self.es.tell(list(self.samples), list(-fitness))  # pycma minimises
         best = int(np.argmax(fitness))
         self.best_params = np.clip(self.samples[best], -self.cfg.weight_range, self.cfg.weight_range)
         self.best_fitness = float(fitness[best])
+
+    def state(self):
+        return {"fitness_history": np.array(self.fitness_history)}, {}
+
+    def restore(self, arrays, meta) -> None:
+        for fitness in arrays["fitness_history"]:
+            self.ask()
+            self.tell(fitness)
 
     def describe(self) -> dict:
         return super().describe() | {"population": self.cfg.population, "sigma0": self.cfg.sigma0,

@@ -14,6 +14,7 @@ import numpy as np
 
 from farsa.algorithm import Algorithm
 from farsa.component import ComponentConfig
+from farsa.errors import require
 from farsa.registry import register
 
 
@@ -29,6 +30,13 @@ class SteadyStateConfig(ComponentConfig):
 @register("algorithm", "steady_state")
 class SteadyStateGA(Algorithm):
     Config = SteadyStateConfig
+
+    @staticmethod
+    def validate(cfg) -> None:
+        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        require(cfg.parents >= 1, "algorithm.parents", "at least 1", cfg.parents)
+        require(0.0 <= cfg.mutation_rate <= 1.0, "algorithm.mutation_rate", "a probability in [0, 1]", cfg.mutation_rate)
+        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
 
     def __init__(self, cfg, num_parameters, seed):
         super().__init__(cfg, num_parameters, seed)
@@ -55,6 +63,15 @@ class SteadyStateGA(Algorithm):
         self.parents = union[order]
         self.best_params = self.decode(union[order[0]])
         self.best_fitness = float(fitness[order[0]])
+
+    def state(self):
+        return {"parents": self.parents, "best_params": self.best_params}, {
+            "rng": self.rng.bit_generator.state, "best_fitness": self.best_fitness}
+
+    def restore(self, arrays, meta) -> None:
+        self.parents = arrays["parents"].astype(np.uint8)
+        self.best_params, self.best_fitness = arrays["best_params"], meta["best_fitness"]
+        self.rng.bit_generator.state = meta["rng"]
 
     def describe(self) -> dict:
         return super().describe() | {

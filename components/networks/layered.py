@@ -22,7 +22,7 @@ import numpy as np
 
 from farsa import registry
 from farsa.component import Component, ComponentConfig
-from farsa.errors import FarsaError, closest
+from farsa.errors import FarsaError, closest, require
 from farsa.neuron import logistic
 
 
@@ -54,6 +54,7 @@ class Layered(Component):
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
         super().__init__(cfg)
         self.inputs, self.outputs = inputs, outputs
+        require(cfg.hidden >= 0, "network.hidden", "0 or more", cfg.hidden)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
         self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]
         fixed_in = {i for c in self.circuits for i in c["inputs"]}

@@ -19,7 +19,7 @@ import mujoco.batch
 import numpy as np
 
 from farsa.component import Component, ComponentConfig
-from farsa.errors import FarsaError, closest
+from farsa.errors import FarsaError, closest, require
 from farsa.registry import register
 
 ENCODINGS = ("steady", "unsteady")
@@ -130,8 +130,8 @@ class Reach(Component):
                 f"available: {', '.join(cfg.encodings)}"
             )
         for key in ("trials", "duration_s", "control_hz"):
-            if getattr(cfg, key) <= 0:
-                raise FarsaError(f"task.{key} must be positive, got {getattr(cfg, key)}")
+            require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
+        require(cfg.jitter_diameter >= 0, "task.jitter_diameter", "0 or more", cfg.jitter_diameter)
         self.trial_steps = int(cfg.duration_s * cfg.control_hz)
         self.threshold = cfg.incremental_threshold.start if cfg.incremental else 0.0
 
@@ -217,6 +217,9 @@ class Reach(Component):
 
     def curriculum_state(self) -> dict:
         return {"threshold_m": self.threshold} if self.cfg.incremental else {}
+
+    def restore_curriculum(self, state: dict) -> None:
+        self.threshold = state.get("threshold_m", self.threshold)
 
     def report(self, details: dict) -> dict:
         distance = details["distance"]

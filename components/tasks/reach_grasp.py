@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 
 from farsa.component import Component, ComponentConfig
-from farsa.errors import FarsaError
+from farsa.errors import FarsaError, require
 from farsa.registry import register
 
 COMPONENTS = ("D", "T", "O", "C", "Q", "G")
@@ -70,6 +70,10 @@ class ReachGrasp(Component):
 
     def __init__(self, cfg):
         super().__init__(cfg)
+        require(cfg.trial_steps >= 1, "task.trial_steps", "at least 1", cfg.trial_steps)
+        require(cfg.hold_steps >= 0, "task.hold_steps", "0 or more", cfg.hold_steps)
+        require(cfg.post_evaluation_trials >= 1, "task.post_evaluation_trials", "at least 1", cfg.post_evaluation_trials)
+        require(min(cfg.curriculum.trials) >= 1, "task.curriculum.trials", "at least 1 each", list(cfg.curriculum.trials))
         levels = cfg.curriculum
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
@@ -185,6 +189,9 @@ class ReachGrasp(Component):
 
     def curriculum_state(self) -> dict:
         return {"trials": self.trials, "curriculum_level": self.level}
+
+    def restore_curriculum(self, state: dict) -> None:
+        self.level = int(state["curriculum_level"])
 
     def report(self, details: dict) -> dict:
         per_area = {}

@@ -15,8 +15,13 @@ import mujoco.batch
 import numpy as np
 
 from ..component import Component, ComponentConfig
-from ..errors import FarsaError
+from ..errors import FarsaError, require
 from ..registry import register
+
+
+# MuJoCo's warnings that a simulation has gone numerically bad (NaN, Inf or huge values)
+UNSTABLE_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                                      mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADCTRL)]
 
 
 @dataclasses.dataclass
@@ -34,6 +39,7 @@ class DynamicEngine(Component):
     Config = DynamicEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
+        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
         substeps = control_dt / self.cfg.timestep
         if self.cfg.timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
             raise FarsaError(
@@ -62,6 +68,7 @@ class DynamicEngine(Component):
         self.ctrl = self.batch.bind("ctrl")
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.site_xpos = self.batch.bind("site_xpos")
+        self.time = self.batch.bind("time")
         self.failed = np.zeros(nsim, dtype=bool)
         self._fields = {name: self.batch.bind(name) for name in fields}
 
@@ -75,17 +82,30 @@ class DynamicEngine(Component):
         self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self.qpos[:] = qpos0
         self.failed[:] = False
+        self._warned = self.batch.warning[:, UNSTABLE_WARNINGS, 1].sum(axis=1)
 
     def forward(self) -> None:
         self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
 
     def step(self, ids=None) -> None:
-        """One control step of the simulations `ids` (None: all); the others stay as they are."""
+        """One control step of the simulations `ids` (None: all); the others stay as they are.
+
+        A simulation that goes unstable ends: MuJoCo resets a simulation whose accelerations
+        blow up (its clock restarts) and raises for others; both are marked failed, stop
+        stepping, and the task scores them as its worst.
+        """
+        ids = np.flatnonzero(~self.failed) if ids is None and self.failed.any() else ids
+        expected = (self.time if ids is None else self.time[ids]) + self.substeps * self.cfg.timestep * 0.999
         try:
             self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
         except mujoco.batch.SimulationError as err:
-            # only the simulations that failed end; the task scores them as worst
-            self.failed[err.ids] = True
+            self.failed[err.ids if ids is None else np.asarray(ids)[err.ids]] = True
+        stepped = slice(None) if ids is None else ids
+        warned = self.batch.warning[:, UNSTABLE_WARNINGS, 1].sum(axis=1)
+        bad = (self.time[stepped] < expected) | ~np.isfinite(self.qpos[stepped]).all(axis=1) \
+            | (warned[stepped] > self._warned[stepped])
+        if bad.any():
+            self.failed[np.arange(self.nsim)[stepped][bad]] = True
 
     def describe(self) -> dict:
         return {

@@ -104,6 +104,8 @@ class KinematicEngine(Component):
             self.qpos[:, self.servo_qpos] = self.ctrl
         else:
             self.qpos[np.ix_(ids, self.servo_qpos)] = self.ctrl[ids]
+        self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
+        self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
         self.forward(ids)
 
     def describe(self) -> dict:

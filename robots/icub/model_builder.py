@@ -27,6 +27,8 @@ from importlib import metadata
 import mujoco
 import numpy as np
 
+from farsa.errors import FarsaError, closest
+
 from . import constants
 
 LEG_ROOT_JOINTS = ("l_hip_pitch", "r_hip_pitch")
@@ -37,11 +39,12 @@ def urdf_path(model_name: str = constants.URDF_MODEL) -> pathlib.Path:
 
     try:
         return pathlib.Path(icub_models.get_model_file(model_name))
-    except FileNotFoundError as err:
-        raise FileNotFoundError(
-            f"icub-models has no model '{model_name}'; available: "
-            f"{', '.join(sorted(icub_models.get_robot_names()))}"
-        ) from err
+    except FileNotFoundError:
+        names = sorted(icub_models.get_robot_names())
+        raise FarsaError(
+            f"icub-models has no model '{model_name}' (robot.urdf_model){closest(model_name, names)}; "
+            f"available: {', '.join(names)}"
+        ) from None
 
 
 def _mesh_dir(urdf: pathlib.Path) -> pathlib.Path:
@@ -136,8 +139,12 @@ def _upper_body_urdf(urdf: pathlib.Path) -> tuple[str, dict[str, np.ndarray]]:
 def build_xml(model_name: str = constants.URDF_MODEL) -> str:
     """The derived upper-body MJCF, as XML text."""
     urdf = urdf_path(model_name)
-    text, vertices = _upper_body_urdf(urdf)
-    spec = mujoco.MjSpec.from_string(text)
+    try:
+        text, vertices = _upper_body_urdf(urdf)
+        spec = mujoco.MjSpec.from_string(text)
+    except (ET.ParseError, ValueError, OSError, AttributeError) as err:
+        raise FarsaError(f"the iCub model file {urdf} is broken ({str(err).splitlines()[0]}); "
+                         "reinstall it: pip install --force-reinstall icub-models") from None
     spec.modelname = "icub"
     spec.compiler.degree = False
 
@@ -183,7 +190,12 @@ def cached_xml(model_name: str = constants.URDF_MODEL) -> str:
     """The derived MJCF, built on first use and then read from the cache."""
     path = _cache_file(model_name)
     if path.is_file():
-        return path.read_text()
+        xml = path.read_text()
+        try:
+            mujoco.MjModel.from_xml_string(xml)
+            return xml
+        except ValueError:  # a damaged cache is rebuilt, not trusted
+            path.unlink(missing_ok=True)
     xml = build_xml(model_name)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(f".{os.getpid()}.tmp")
