@@ -91,6 +91,8 @@ class Experiment:
         self.task.bind(self)
         for device in self.devices:
             device.bind(self)
+        self.fields = sorted({f for part in [self.task, *self.devices] for f in getattr(part, "fields", ())})
+        self.engine.check(self.model, self.fields)
         self._inputs = None
 
     # -- compile --------------------------------------------------------------------
@@ -183,7 +185,7 @@ class Experiment:
         individuals, count = len(params), len(next(iter(trials.values())))
         nsim = individuals * count
         engine = self.engine
-        engine.start(self.model, nsim, sorted({f for part in [self.task, *self.devices] for f in getattr(part, "fields", ())}))
+        engine.start(self.model, nsim, self.fields)
         if self._inputs is None or len(self._inputs) != nsim:
             self._inputs = np.zeros((nsim, self.network.n_in))
         engine.reset(self.qpos0)

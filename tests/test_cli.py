@@ -34,14 +34,27 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),
         ("task.encoding=stedy", "unknown task.encoding 'stedy' (did you mean 'steady'?)"),
         ("action=evolv", "unknown action 'evolv' (did you mean 'evolve'?)"),
+        ("algorithm.parents=-20", "algorithm.parents must be at least 1, got -20"),
+        ("algorithm.mutation_rate=1.5", "algorithm.mutation_rate must be a probability in [0, 1], got 1.5"),
+        ("task.trials=0", "task.trials must be positive, got 0"),
+        ("algorithm=cmaes algorithm.population=0", "algorithm.population must be at least 2, got 0"),
+        ("robot.urdf_model=iCubGenova1", "icub-models has no model 'iCubGenova1' (robot.urdf_model) (did you mean"),
+        ("+task=reach_grasp engine=kinematic", None),
+        ("resume=true", "nothing to resume at"),
+        ("network.circuits=[{sensor:eyes,actuator:neck,weights:[[1.0]],biases:[0.0]}]", "network.circuits: no sensor tagged 'eyes'"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):
-    result = run_farsa(BASE + ["action=compile", override], cwd=tmp_path)
-    assert result.returncode == 2
-    assert message in result.stderr
+    run_dir = tmp_path / "never"
+    extra = override.split(" ")
+    base = BASE if not any(o.startswith("+task") for o in extra) else BASE[:1]
+    result = run_farsa(base + extra + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    if message:
+        assert message in result.stderr
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
+    assert not run_dir.exists()  # no half-made run dir
 
 
 def test_unknown_robot_lists_the_available_ones(tmp_path):
@@ -99,6 +112,12 @@ def test_run_log_then_action_test_post_evaluates_the_best(tmp_path):
 def test_action_test_without_a_run_is_a_clear_error(tmp_path):
     result = run_farsa(BASE + ["action=test", f"test.run={tmp_path / 'nothing'}"], cwd=tmp_path)
     assert result.returncode == 2 and "no run log at" in result.stderr
+
+
+def test_resume_of_a_dir_that_does_not_exist_is_a_clear_error(tmp_path):
+    result = run_farsa(BASE + ["resume=true", f"hydra.run.dir={tmp_path / 'gone'}"], cwd=tmp_path)
+    assert result.returncode == 2 and "nothing to resume at" in result.stderr
+    assert not (tmp_path / "gone").exists()
 
 
 def test_progress_line_has_generation_fitness_rate_and_eta(tmp_path):

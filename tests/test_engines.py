@@ -38,8 +38,7 @@ def test_engines_agree_on_targets_and_palm_positions():
 
 def test_kinematic_engine_refuses_a_task_with_contacts():
     with pytest.raises(farsa.errors.FarsaError, match="engine=kinematic .* engine=dynamic"):
-        experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "engine=kinematic"]))
-        experiment.evaluate(np.zeros((1, experiment.num_parameters)), experiment.task.training_trials(np.random.default_rng(0)))
+        farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "engine=kinematic"]))
 
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])

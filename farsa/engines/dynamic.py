@@ -53,6 +53,9 @@ class DynamicEngine(Component):
         arena.option.cone = self.cfg.cone
         arena.option.impratio = self.cfg.impratio
 
+    def check(self, model: mujoco.MjModel, fields=()) -> None:
+        """MuJoCo runs any model it compiled."""
+
     @property
     def threads(self) -> int:
         return self.cfg.threads or os.cpu_count() or 1

@@ -44,7 +44,10 @@ class KinematicEngine(Component):
         self.control_dt = control_dt
         self.substeps = 1
 
-    def _check(self, model: mujoco.MjModel) -> None:
+    def check(self, model: mujoco.MjModel, fields=()) -> None:
+        """Refuse, at compile time, a world this engine cannot run."""
+        if fields:
+            raise FarsaError(f"engine=kinematic computes frames only, not {', '.join(sorted(fields))}; use engine=dynamic")
         if np.any(model.jnt_type != mujoco.mjtJoint.mjJNT_HINGE):
             names = [model.joint(j).name for j in np.flatnonzero(model.jnt_type != mujoco.mjtJoint.mjJNT_HINGE)]
             raise FarsaError(f"engine=kinematic moves hinges only; {', '.join(names)} need engine=dynamic")
@@ -55,9 +58,7 @@ class KinematicEngine(Component):
     def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
         if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
             return
-        self._check(model)
-        if fields:
-            raise FarsaError(f"engine=kinematic computes frames only, not {', '.join(sorted(fields))}; use engine=dynamic")
+        self.check(model, fields)
         self.model, self.nsim = model, nsim
         self.qpos = np.tile(model.qpos0, (nsim, 1))
         self.qvel = np.zeros((nsim, model.nv))

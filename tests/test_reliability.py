@@ -1,0 +1,151 @@
+"""Runs that survive: resume after kill -9 and SIGTERM, torn logs, recover, unstable physics, sweeps."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from conftest import run_farsa
+from mcap.reader import make_reader
+
+import farsa
+from farsa.analysis import open_run
+from farsa.recover import recover
+
+RUN = ["+robot=icub", "+task=reach", "task.trials=16", "task.duration_s=4", "algorithm.generations=14"]
+
+
+def _start(args, cwd):
+    return subprocess.Popen([sys.executable, "-m", "farsa", *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for_generation(run_dir, generation, process, timeout=300):
+    log = run_dir / "farsa.log"
+    deadline = time.time() + timeout
+    while time.time() < deadline and process.poll() is None:
+        if log.is_file() and f"gen {generation}/" in log.read_text():
+            return
+        time.sleep(0.02)
+    raise AssertionError(f"the run never reached generation {generation}")
+
+
+def _trajectory(run_dir):
+    run = open_run(run_dir)
+    return [g["best"] for g in run.generations], run.best_genome()
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    where = tmp_path_factory.mktemp("whole")
+    result = run_farsa(RUN + [f"hydra.run.dir={where / 'run'}"], cwd=where)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return _trajectory(where / "run")
+
+
+def test_kill_9_anywhere_then_resume_is_bit_identical(tmp_path, uninterrupted):
+    run_dir = tmp_path / "run"
+    process = _start(RUN + [f"hydra.run.dir={run_dir}"], tmp_path)
+    _wait_for_generation(run_dir, random.Random().randint(2, 10), process)
+    time.sleep(random.Random().uniform(0.0, 0.3))  # mid-generation, or mid-checkpoint
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert open_run(run_dir).generations  # the torn log is readable up to its last flush
+    resumed = run_farsa(RUN + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    best, genome = _trajectory(run_dir)
+    assert best == uninterrupted[0]
+    np.testing.assert_array_equal(genome, uninterrupted[1])
+
+
+def test_sigterm_stops_at_a_safe_point_and_resume_finishes(tmp_path, uninterrupted):
+    run_dir = tmp_path / "run"
+    process = _start(RUN + [f"hydra.run.dir={run_dir}"], tmp_path)
+    _wait_for_generation(run_dir, 3, process)
+    process.send_signal(signal.SIGTERM)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 128 + signal.SIGTERM and "resume" in stderr
+    with open(run_dir / "run.mcap", "rb") as stream:  # finished: indexed, with a summary
+        assert make_reader(stream).get_summary() is not None
+    assert not open_run(run_dir).torn
+    resumed = run_farsa(RUN + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert (run_dir / "run.part01.mcap").is_file()
+    best, genome = _trajectory(run_dir)
+    assert best == uninterrupted[0]
+    np.testing.assert_array_equal(genome, uninterrupted[1])
+
+
+def test_resume_refuses_a_changed_config_and_a_finished_run(tmp_path):
+    run_dir = tmp_path / "run"
+    assert run_farsa(RUN[:-1] + ["algorithm.generations=2", f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
+    changed = run_farsa(RUN[:-1] + ["algorithm.generations=4", "task.trials=17", "resume=true", f"hydra.run.dir={run_dir}"],
+                        cwd=tmp_path)
+    assert changed.returncode == 2 and "differs on task.trials (16 -> 17)" in changed.stderr
+    done = run_farsa(RUN[:-1] + ["algorithm.generations=2", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert done.returncode == 2 and "already finished 2 generations" in done.stderr
+    longer = run_farsa(RUN[:-1] + ["algorithm.generations=3", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert longer.returncode == 0, longer.stderr[-2000:]
+    assert [g["generation"] for g in open_run(run_dir).generations] == [0, 1, 2]
+
+
+def test_a_torn_log_is_read_and_recovered(tmp_path):
+    run_dir = tmp_path / "run"
+    assert run_farsa(RUN[:-1] + ["algorithm.generations=3", f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
+    whole = (run_dir / "run.mcap").read_bytes()
+    torn_dir = tmp_path / "torn"
+    torn_dir.mkdir()
+    (torn_dir / "run.mcap").write_bytes(whole[: int(len(whole) * 0.85)])  # the summary is gone
+    run = open_run(torn_dir)
+    assert run.torn and [g["generation"] for g in run.generations] == [0, 1, 2]
+    result = subprocess.run([sys.executable, "-m", "farsa.recover", str(torn_dir / "run.mcap")], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    with open(torn_dir / "run.mcap", "rb") as stream:
+        reader = make_reader(stream)
+        assert reader.get_summary().statistics.message_count == sum(len(v) for v in run.messages.values())
+        assert {m.name for m in reader.iter_metadata()} >= {"farsa.config", "farsa.versions"}
+    assert (torn_dir / "run.mcap.torn").is_file()
+    assert not open_run(torn_dir).torn
+
+
+@pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
+def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=6", "task.duration_s=2",
+                                              f"engine={engine}"]))
+    params = np.random.default_rng(0).uniform(-5, 5, (3, 46))
+    trials = experiment.task.training_trials(np.random.default_rng(1))
+    _, clean, _ = experiment.evaluate(params, trials)
+    step = experiment.network.step
+
+    def poisoned(inputs):
+        out = step(inputs).copy()
+        out[0] = np.nan  # individual 0, trial 0
+        return out
+
+    experiment.network.step = poisoned
+    _, per_trial, details = experiment.evaluate(params, trials)
+    assert details["unstable"].sum() == 1 and details["unstable"][0, 0]
+    assert per_trial[0, 0] == experiment.task.worst_trial_fitness
+    np.testing.assert_array_equal(per_trial.ravel()[1:], clean.ravel()[1:])
+
+
+def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path):
+    result = run_farsa(["-m"] + RUN[:-1] + ["algorithm.generations=1", "algorithm.mutation_rate=0.05,1.5"], cwd=tmp_path)
+    assert result.returncode == 1
+    assert "1 sweep job(s) failed" in result.stderr and "algorithm.mutation_rate must be a probability" in result.stderr
+    jobs = sorted(p for p in tmp_path.glob("outputs/multirun/*/*/*") if p.is_dir())
+    assert (jobs[0] / "run.mcap").is_file() and (jobs[1] / "FAILED").is_file()
+    assert "mutation_rate" in (jobs[1] / "farsa.log").read_text()
+
+
+def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
+    run_dir = tmp_path / "run"
+    assert run_farsa(RUN[:-1] + ["algorithm=cmaes", "algorithm.generations=2", f"hydra.run.dir={run_dir}"],
+                     cwd=tmp_path).returncode == 0
+    with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as stored:  # raises on an object array
+        assert stored["fitness_history"].shape == (2, 40)
+    assert b"\x80\x04\x95" not in (run_dir / "run.mcap").read_bytes()  # no pickle protocol-4 frames
