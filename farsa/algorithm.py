@@ -12,6 +12,7 @@ import abc
 import numpy as np
 
 from .component import Component
+from .errors import require
 
 
 class Algorithm(Component, abc.ABC):
@@ -25,6 +26,8 @@ class Algorithm(Component, abc.ABC):
     @staticmethod
     def validate(cfg) -> None:
         """Raise a FarsaError for settings out of range (called at compile time)."""
+        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
 
     @abc.abstractmethod
     def ask(self) -> np.ndarray:

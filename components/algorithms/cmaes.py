@@ -41,10 +41,9 @@ class Cmaes(Algorithm):
 
     @staticmethod
     def validate(cfg) -> None:
-        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        Algorithm.validate(cfg)
         require(cfg.population >= 2, "algorithm.population", "at least 2", cfg.population)
         require(cfg.sigma0 > 0, "algorithm.sigma0", "positive", cfg.sigma0)
-        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
 
     def __init__(self, cfg, num_parameters, seed):
         super().__init__(cfg, num_parameters, seed)

@@ -33,10 +33,9 @@ class SteadyStateGA(Algorithm):
 
     @staticmethod
     def validate(cfg) -> None:
-        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        Algorithm.validate(cfg)
         require(cfg.parents >= 1, "algorithm.parents", "at least 1", cfg.parents)
         require(0.0 <= cfg.mutation_rate <= 1.0, "algorithm.mutation_rate", "a probability in [0, 1]", cfg.mutation_rate)
-        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
 
     def __init__(self, cfg, num_parameters, seed):
         super().__init__(cfg, num_parameters, seed)
