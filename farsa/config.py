@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 
 import importlib.resources
@@ -112,6 +113,11 @@ def _hydra_message(err: Exception) -> str:
 
 def check(cfg: DictConfig) -> None:
     """What composition cannot see: the action, and that a robot and a task are chosen."""
+    known = {f.name for f in dataclasses.fields(schema.FarsaConfig)} | {"hydra"}
+    for key in cfg.keys():
+        if key not in known:
+            raise ConfigKeyError(f"unknown top-level key '{key}'{closest(key, known)}; farsa builds components only "
+                                 f"from its registry (no _target_), from the keys: {', '.join(sorted(known - {'hydra'}))}")
     if cfg.action not in schema.ACTIONS:
         raise ConfigKeyError(f"unknown action '{cfg.action}'{closest(cfg.action, schema.ACTIONS)}; use one of {', '.join(schema.ACTIONS)}")
     for group in ("robot", "task"):

@@ -41,13 +41,15 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("robot.urdf_model=iCubGenova1", "icub-models has no model 'iCubGenova1' (robot.urdf_model) (did you mean"),
         ("+task=reach_grasp engine=kinematic", None),
         ("resume=true", "nothing to resume at"),
+        ("+_target_=os.system", "unknown top-level key '_target_'"),
+        ("+task._target_=os.system", "unknown key 'task._target_' for task 'reach'"),
         ("network.circuits=[{sensor:eyes,actuator:neck,weights:[[1.0]],biases:[0.0]}]", "network.circuits: no sensor tagged 'eyes'"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):
     run_dir = tmp_path / "never"
     extra = override.split(" ")
-    base = BASE if not any(o.startswith("+task") for o in extra) else BASE[:1]
+    base = BASE if not any(o.startswith("+task=") for o in extra) else BASE[:1]
     result = run_farsa(base + extra + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert result.returncode == 2, result.stderr
     if message:

@@ -149,3 +149,26 @@ def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
     with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as stored:  # raises on an object array
         assert stored["fitness_history"].shape == (2, 40)
     assert b"\x80\x04\x95" not in (run_dir / "run.mcap").read_bytes()  # no pickle protocol-4 frames
+
+
+@pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
+def test_results_do_not_depend_on_the_batch(engine):
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=10", "task.duration_s=3",
+                                              f"engine={engine}"]))
+    params = np.random.default_rng(0).uniform(-5, 5, (6, 46))
+    trials = experiment.task.training_trials(np.random.default_rng(1))
+    together = experiment.evaluate(params, trials)[0]
+    alone = np.array([experiment.evaluate(params[i:i + 1], trials)[0][0] for i in range(6)])
+    split = np.concatenate([experiment.evaluate(params[:2], trials)[0], experiment.evaluate(params[2:], trials)[0]])
+    np.testing.assert_array_equal(together, alone)
+    np.testing.assert_array_equal(together, split)
+
+
+def test_action_test_reads_a_torn_log(tmp_path):
+    run_dir = tmp_path / "run"
+    assert run_farsa(RUN[:-1] + ["algorithm.generations=2", f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
+    whole = (run_dir / "run.mcap").read_bytes()
+    (run_dir / "run.mcap").write_bytes(whole[: int(len(whole) * 0.85)])
+    tested = run_farsa(["+robot=icub", "+task=reach", "action=test", f"test.run={run_dir}", f"hydra.run.dir={tmp_path / 't'}"],
+                       cwd=tmp_path)
+    assert tested.returncode == 0 and "reached_percent" in tested.stdout, tested.stderr[-2000:]

@@ -110,7 +110,7 @@ class KinematicEngine(Component):
         self.forward(ids)
 
     def describe(self) -> dict:
-        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "batched numpy"}
+        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations"}
 
 
 @numba.njit(parallel=True, cache=True)
