@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import pathlib
-import sys
-
 import shutil
+import sys
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -87,8 +85,10 @@ def _flatten(tree, prefix="") -> dict:
 
 
 def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
+    """Refuse a resume whose config would change the results, or of a run that is done."""
     from .checkpoint import load
     from .config import resolved_yaml
+    from .runread import RunRecord
 
     _, meta = load(run_dir)
     before = _flatten(OmegaConf.to_container(OmegaConf.create(meta["config"])))
@@ -99,7 +99,7 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
         raise FarsaError(f"cannot resume {run_dir}: the config differs on {shown}; only "
                          f"{', '.join(RESUMABLE_CHANGES[:1] + RESUMABLE_CHANGES[2:3])} may change")
     done = meta["generation"] + 1
-    if done >= int(cfg.algorithm.generations):
+    if done >= int(cfg.algorithm.generations) and RunRecord(run_dir).post_evaluation is not None:
         raise FarsaError(f"{run_dir} already finished {done} generations; raise algorithm.generations to go on")
 
 

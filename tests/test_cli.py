@@ -1,10 +1,7 @@
 """The command line: compile, errors, sweeps, post-evaluation."""
 
-import json
-import pathlib
-
 import pytest
-from conftest import QUICK, ROOT, run_farsa
+from conftest import QUICK, run_farsa
 
 from farsa.runread import RunRecord
 

@@ -1,6 +1,5 @@
 """Runs that survive: resume after kill -9 and SIGTERM, torn logs, recover, unstable physics, sweeps."""
 
-import os
 import random
 import signal
 import subprocess
@@ -14,7 +13,6 @@ from mcap.reader import make_reader
 
 import farsa
 from farsa.analysis import open_run
-from farsa.recover import recover
 
 RUN = ["+robot=icub", "+task=reach", "task.trials=16", "task.duration_s=4", "algorithm.generations=14"]
 

@@ -1,6 +1,5 @@
 """The binary threshold neuron: 1 when the net input is positive, else 0."""
 
-import numpy as np
 
 from farsa.neuron import Neuron
 from farsa.registry import register
