@@ -56,6 +56,36 @@ def weld_joint(joint, angle: float) -> None:
     joint.remove()
 
 
+class Settling:
+    """Early trial end: a trial stops once every driven joint has been still for a while.
+
+    The task's `settle` rule (speed in deg/s, steps); none, or steps 0, keeps every trial
+    running to its end.
+    """
+
+    def __init__(self, experiment, engine):
+        rule = getattr(experiment.task.cfg, "settle", None)
+        self.enabled = rule is not None and rule.steps > 0
+        if self.enabled:
+            model = experiment.model
+            self.joints = np.array([model.joint(experiment.qualified(j)).qposadr[0] for j in experiment.driven_joints])
+            self.limit = np.radians(rule.speed) * experiment.control_dt
+            self.steps = rule.steps
+            self.still_for = np.zeros(engine.nsim, dtype=np.int32)
+            self.previous = engine.qpos[:, self.joints].copy()
+
+    def still_moving(self, engine) -> np.ndarray | None:
+        """The simulations to keep stepping; None means all of them."""
+        if not self.enabled:
+            return None
+        current = engine.qpos[:, self.joints]
+        still = np.abs(current - self.previous).max(axis=1) < self.limit
+        self.still_for = np.where(still, self.still_for + 1, 0)
+        self.previous[:] = current
+        moving = self.still_for < self.steps
+        return None if moving.all() else np.flatnonzero(moving)
+
+
 class Experiment:
     """A compiled experiment: model, devices, network, task and how to evaluate them."""
 
@@ -196,14 +226,8 @@ class Experiment:
         if controller is None:
             self.network.load(params, count)
         inputs = self._inputs
-        settle = getattr(self.task.cfg, "settle", None)
-        watch = settle is not None and settle.steps > 0
+        settling = Settling(self, engine)
         active = None  # the simulations still running; None: all
-        if watch:
-            joints = np.array([self.model.joint(self.qualified(j)).qposadr[0] for j in self.driven_joints])
-            still_limit = np.radians(settle.speed) * self.control_dt
-            still_for = np.zeros(nsim, dtype=np.int32)
-            previous = engine.qpos[:, joints].copy()
         self.steps_run = 0
         for step in range(self.task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
@@ -213,16 +237,10 @@ class Experiment:
                 actuator.write(engine, outputs[:, sl])
             engine.step(active)
             self.task.step(engine, step)
-            self.steps_run += nsim if not watch or active is None else len(active)
-            if watch:
-                current = engine.qpos[:, joints]
-                still = np.abs(current - previous).max(axis=1) < still_limit
-                still_for = np.where(still, still_for + 1, 0)
-                previous[:] = current
-                moving = still_for < settle.steps
-                if not moving.any():
-                    break
-                active = None if moving.all() else np.flatnonzero(moving)
+            self.steps_run += nsim if active is None else len(active)
+            active = settling.still_moving(engine)
+            if active is not None and len(active) == 0:
+                break
         per_trial, details = self.task.score(engine, trials)
         per_trial[engine.failed | ~np.isfinite(per_trial)] = self.task.worst_trial_fitness
         per_trial = per_trial.reshape(individuals, count)
