@@ -154,6 +154,27 @@ def _row(row: dict) -> str:
             f"{row['ratio_vs_raw']:>14.3f}{row['ratio_vs_loop']:>15.1f}{replay}")
 
 
+def grasp_contact_rate(threads: int) -> dict:
+    """x real time of 40 simulations holding the ball: the scripted grasp's lifted phase."""
+    from farsa.components.tasks.reach_grasp import scripted_grasp
+
+    experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", f"engine.threads={threads}"]))
+    balls = experiment.task._balls(np.random.default_rng(0), 40)
+    timing, step = [], experiment.engine.step
+
+    def timed(ids=None):
+        started = time.perf_counter()
+        step(ids)
+        timing.append(time.perf_counter() - started)
+
+    experiment.engine.step = timed
+    _, _, details = experiment.evaluate(None, {"ball": balls}, controller=scripted_grasp(experiment, balls))
+    held = timing[200:300]  # the hand closed round the ball and lifting it
+    x_real_time = 40 * len(held) * experiment.control_dt / sum(held)
+    return {"case": "reach_grasp-contact", "batch": 40, "threads": threads, "x_real_time": round(x_real_time, 1),
+            "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
+
+
 def budget(rows: list[dict]) -> list[str]:
     lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
     for row in rows:
@@ -170,6 +191,12 @@ def main(argv=None) -> None:
     print(f"{'case':<26}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
           f"{'ratio_vs_replay':>16}")
     rows = run(args.quick)
+    print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")
+    for threads in sorted({1, os.cpu_count() or 1}):
+        contact = grasp_contact_rate(threads)
+        rows.append(contact)
+        print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
+              f" ({contact['held']}/40 held)")
     print("\n".join(budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:

@@ -18,6 +18,9 @@ def test_bench_quick_writes_json_rows(tmp_path):
     assert {"reach-kinematic", "reach-dynamic", "reach_grasp-dynamic"} <= cases
     assert {row["threads"] for row in rows} >= {1}
     for row in rows:
+        if row["case"] == "reach_grasp-contact":
+            assert row["x_real_time"] > 0 and row["held"] == 40
+            continue
         assert {"case", "batch", "threads", "x_real_time", "ratio_vs_raw", "ratio_vs_loop"} <= set(row)
         assert row["x_real_time"] > 0 and row["ratio_vs_raw"] > 0 and row["ratio_vs_loop"] > 0
     assert "full reaching replication" in result.stdout

@@ -5,8 +5,7 @@ import pytest
 from conftest import run_farsa
 
 import farsa
-from farsa import inverse_kinematics
-from farsa.components.tasks.reach_grasp import fitness_components
+from farsa.components.tasks.reach_grasp import fitness_components, scripted_grasp as scripted_controller
 from farsa.runread import RunRecord
 
 HOLD_5_S = "task.hold_steps=125"  # 5 s without the table: creep only shows after a few seconds
@@ -18,31 +17,7 @@ def grasp_experiment():
 
 
 def scripted_grasp(experiment, balls):
-    """Reach above the ball palm-down, descend, close the hand, lift: through the network's actuators."""
-    model = experiment.model
-    torso, arm, hand = experiment.actuators[:3]
-    joints = [experiment.qualified(j) for j in torso.cfg.joints + arm.cfg.joints]
-    qpos_ids = [model.joint(j).qposadr[0] for j in joints]
-    low, high = np.concatenate([torso.low, arm.low]), np.concatenate([torso.high, arm.high])
-    palm, down = experiment.qualified("r_palm"), np.array([0.0, 0.0, -1.0])
-    radius = experiment.task.cfg.ball_radius
-
-    def posture(target):
-        qpos, error = inverse_kinematics.solve(model, experiment.qpos0, palm, joints, target, down)
-        assert error < 1e-3, f"palm-down pose out of reach at {target}"
-        return (qpos[qpos_ids] - low) / (high - low)
-
-    plans = [[posture(b + [0, 0, radius + h]) for h in (0.06, 0.002, 0.12)] for b in balls]
-
-    def controller(step, inputs):
-        commands = np.full((len(inputs), experiment.network.n_out), 0.5)  # neck still
-        phase = 0 if step < 90 else 1 if step < 190 else 2
-        for i, plan in enumerate(plans):
-            commands[i, :9] = plan[phase]
-        commands[:, 9] = 0.0 if step < 150 else 1.0  # open, then close at the ball
-        return commands
-
-    return experiment.evaluate(None, {"ball": balls}, controller=controller)
+    return experiment.evaluate(None, {"ball": balls}, controller=scripted_controller(experiment, balls))
 
 
 def test_scripted_grasp_lifts_ball(grasp_experiment):

@@ -209,6 +209,42 @@ class ReachGrasp(Component):
                 "control_hz": self.cfg.control_hz, "trials": self.trials, "areas": len(self.cfg.areas)}
 
 
+def scripted_grasp(experiment, balls: np.ndarray, close_at: int = 150):
+    """A non-evolved controller: reach above each ball palm-down, descend, close, lift.
+
+    It drives the same actuators the network drives (torso, arm, hand; the neck stays
+    still), with postures from inverse kinematics. Returns a controller for
+    Experiment.evaluate, for the trials {"ball": balls}.
+    """
+    from farsa import inverse_kinematics
+
+    model = experiment.model
+    torso, arm = experiment.actuators[:2]
+    joints = [experiment.qualified(j) for j in torso.cfg.joints + arm.cfg.joints]
+    qpos_ids = [model.joint(j).qposadr[0] for j in joints]
+    low, high = np.concatenate([torso.low, arm.low]), np.concatenate([torso.high, arm.high])
+    palm, down = experiment.qualified(experiment.task.cfg.hand_site), np.array([0.0, 0.0, -1.0])
+    radius = experiment.task.cfg.ball_radius
+
+    def posture(target):
+        qpos, error = inverse_kinematics.solve(model, experiment.qpos0, palm, joints, target, down)
+        if error > 1e-3:
+            raise FarsaError(f"no palm-down posture reaches {np.round(target, 3).tolist()} (off by {error:.3f} m)")
+        return (qpos[qpos_ids] - low) / (high - low)
+
+    # above the ball, at its top, and lifted 12 cm, all palm-down
+    plans = np.array([[posture(b + [0, 0, radius + h]) for h in (0.06, 0.002, 0.12)] for b in balls])
+
+    def controller(step, inputs):
+        commands = np.full((len(inputs), experiment.network.n_out), 0.5)  # 0.5: the neck stays still
+        phase = 0 if step < close_at - 60 else 1 if step < close_at + 40 else 2
+        commands[:, :9] = plans[:, phase]
+        commands[:, 9] = 0.0 if step < close_at else 1.0
+        return commands
+
+    return controller
+
+
 def fitness_components(distance, palm_contact, extension, digits_touching, o_z) -> dict:
     """Eqs. 6-11 for B trials: distance (B,), per-step palm contact, extension and digit counts (B, 300)."""
     steps = palm_contact.shape[1]
