@@ -49,7 +49,7 @@ def test_hand_frames_match_urdf_within_1mm(full_model):
 def test_model_is_mesh_free_with_cad_inertias(full_model):
     assert full_model.nmesh == 0
     assert set(full_model.geom_type.tolist()) == {int(mujoco.mjtGeom.mjGEOM_CAPSULE)}
-    # real-robot inertias, not the Gazebo models' 0.01 kg m^2 placeholders
+    # real-robot inertias, not the Gazebo models' 0.01 kg m^2 stand-ins
     assert not np.any(np.isclose(full_model.body_inertia[1:], 0.01))
     assert 1.0 < full_model.body_mass.sum() < 20.0
 

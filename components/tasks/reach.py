@@ -121,6 +121,7 @@ def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarr
 @register("task", "reach")
 class Reach(Component):
     Config = ReachConfig
+    worst_trial_fitness = 0.0  # an unstable simulation's trial scores this
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -203,8 +204,6 @@ class Reach(Component):
         if self.threshold > 0:
             fitness[distance < self.threshold] = 1.0
         return fitness, {"distance": distance}
-
-    worst_trial_fitness = 0.0
 
     # -- curriculum ---------------------------------------------------------------------
     def end_generation(self, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> None:

@@ -1,6 +1,6 @@
 """Names and numbers of the iCub model, kept apart from any task logic."""
 
-URDF_MODEL = "iCubGenova01"  # a real-robot model: CAD inertias, not Gazebo placeholders
+URDF_MODEL = "iCubGenova01"  # a real-robot model: CAD inertias, not the Gazebo stand-ins
 
 TORSO_JOINTS = ("torso_pitch", "torso_roll", "torso_yaw")
 NECK_JOINTS = ("neck_pitch", "neck_roll", "neck_yaw")

@@ -5,7 +5,7 @@ Tecnologia); the derived model keeps that licence (see README.md here).
 
 What the derivation does, and why:
 - drops the legs: the experiments use a fixed-base upper body;
-- keeps CAD inertias from a real-robot model (the Gazebo ones carry placeholders);
+- keeps CAD inertias from a real-robot model (the Gazebo ones carry 0.01 kg m^2 stand-ins);
 - replaces every mesh by one capsule fitted to the mesh's vertices (principal axis),
   because convex-hull collision on the raw meshes gives ~100 self-contacts and NaNs;
 - loads with fusestatic off so that `l_hand_dh_frame` / `r_hand_dh_frame` survive as
