@@ -1,8 +1,9 @@
 """Dataclass schemas: the top-level config, and checking a component's options.
 
 Each component class carries a `Config` dataclass. The config groups' YAML files list
-their component's schema first in their defaults (stored in Hydra's ConfigStore by
-`store_schemas`), so composition itself rejects unknown keys and wrong types. Lists of
+their component's schema first in their defaults (`/schema/<group>/<component>@_here_`,
+stored in Hydra's ConfigStore by `store_schemas`), so composition itself rejects unknown
+keys and wrong types. Lists of
 components (sensors, actuators) are checked here, at compile time, against the schema
 of the component each entry names.
 """
@@ -50,7 +51,7 @@ def store_schemas() -> None:
     store.store(name="farsa_schema", node=FarsaConfig)
     for group, kind in GROUP_KINDS.items():
         for name in registry.available(kind):
-            store.store(group=group, name=f"{name}_schema", node=registry.lookup(kind, name).Config)
+            store.store(group=f"schema/{group}", name=name, node=registry.lookup(kind, name).Config)
 
 
 def describe_error(err: Exception) -> str | None:

@@ -1,6 +1,6 @@
 # CMA-ES through pycma, real genomes bounded to [-weight_range, weight_range]
 defaults:
-  - cmaes_schema
+  - /schema/algorithm/cmaes@_here_
   - _self_
 
 name: cmaes

@@ -1,6 +1,6 @@
 # The paper's GA for the grasp experiment: as for reaching, for 2000 generations
 defaults:
-  - steady_state_schema
+  - /schema/algorithm/steady_state@_here_
   - _self_
 
 name: steady_state

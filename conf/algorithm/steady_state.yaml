@@ -1,6 +1,6 @@
 # FARSA's steady-state GA: 20 parents + 20 offspring, 8-bit genes, 5 % bit flips
 defaults:
-  - steady_state_schema
+  - /schema/algorithm/steady_state@_here_
   - _self_
 
 name: steady_state

@@ -1,6 +1,6 @@
 # MuJoCo physics, every individual x trial stepped together in mujoco.batch.Batch
 defaults:
-  - dynamic_schema
+  - /schema/engine/dynamic@_here_
   - _self_
 
 name: dynamic

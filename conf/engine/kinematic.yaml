@@ -1,6 +1,6 @@
 # Ideal servos and batched forward kinematics: no dynamics, no contacts (reach only)
 defaults:
-  - kinematic_schema
+  - /schema/engine/kinematic@_here_
   - _self_
 
 name: kinematic

@@ -1,6 +1,6 @@
 # sensors -> hidden -> motors; input and output sizes come from the task's devices
 defaults:
-  - layered_schema
+  - /schema/network/layered@_here_
   - _self_
 
 name: layered

@@ -2,7 +2,7 @@
 # reflex (Fig. 3a): the red blob's image offset drives the neck motors through 4 weights
 # and 2 biases set here by hand and never evolved.
 defaults:
-  - layered_schema
+  - /schema/network/layered@_here_
   - _self_
 
 name: layered

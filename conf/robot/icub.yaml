@@ -1,6 +1,6 @@
 # The iCub upper body, derived from the official icub-models URDF (CC BY-SA 4.0).
 defaults:
-  - icub_schema
+  - /schema/robot/icub@_here_
   - _self_
 
 name: icub

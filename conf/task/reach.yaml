@@ -1,6 +1,6 @@
 # The paper's reaching experiment (section 4): left arm + torso, 6 DOFs, 46 parameters.
 defaults:
-  - reach_schema
+  - /schema/task/reach@_here_
   - override /engine@_global_.engine: kinematic   # engine=dynamic for MuJoCo physics
   - _self_
 

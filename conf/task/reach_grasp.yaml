@@ -1,6 +1,6 @@
 # The paper's reach-grasp-lift experiment (section 5): right arm + hand, 15 sensors, 10 motors.
 defaults:
-  - reach_grasp_schema
+  - /schema/task/reach_grasp@_here_
   - override /network@_global_.network: reach_grasp
   - override /algorithm@_global_.algorithm: reach_grasp
   - _self_
