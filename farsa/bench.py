@@ -125,7 +125,7 @@ def run(quick: bool) -> list[dict]:
         trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
         extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
         if quick:
-            extra += ["task.duration_s=6"] if case.startswith("reach-") else ["task.trial_steps=60"]
+            extra += ["task.duration_s=4"] if case.startswith("reach-") else ["task.trial_steps=40"]
         for threads in sorted({1, cores}):
             thread_key = "engine.threads" if "dynamic" in case else None
             cfg_overrides = overrides + extra + ([f"{thread_key}={threads}"] if thread_key else [])
@@ -192,7 +192,7 @@ def main(argv=None) -> None:
           f"{'ratio_vs_replay':>16}")
     rows = run(args.quick)
     print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")
-    for threads in sorted({1, os.cpu_count() or 1}):
+    for threads in [os.cpu_count() or 1] if args.quick else sorted({1, os.cpu_count() or 1}):
         contact = grasp_contact_rate(threads)
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
