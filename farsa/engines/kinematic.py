@@ -71,6 +71,7 @@ class KinematicEngine(Component):
         self.site_xpos = np.zeros((nsim, model.nsite, 3))
         self.failed = np.zeros(nsim, dtype=bool)
         self.servo_qpos = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        self.servo_dof = model.jnt_dofadr[model.actuator_trnid[:, 0]]
         parent = model.body_parentid.astype(np.int64)
         rot = np.array([_quat_to_matrix(q) for q in model.body_quat])
         joint_adr = np.full(model.nbody, -1, dtype=np.int64)
@@ -101,10 +102,12 @@ class KinematicEngine(Component):
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are."""
+        previous = self.qpos[:, self.servo_qpos].copy()
         if ids is None:
             self.qpos[:, self.servo_qpos] = self.ctrl
         else:
             self.qpos[np.ix_(ids, self.servo_qpos)] = self.ctrl[ids]
+        self.qvel[:, self.servo_dof] = (self.qpos[:, self.servo_qpos] - previous) / self.control_dt
         self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
         self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
         self.forward(ids)
