@@ -8,11 +8,18 @@ the same loop: an algorithm decodes its own genotype in ask().
 from __future__ import annotations
 
 import abc
+import dataclasses
 
 import numpy as np
 
-from .component import Component
+from .component import Component, ComponentConfig
 from .errors import require
+
+
+@dataclasses.dataclass
+class AlgorithmConfig(ComponentConfig):
+    generations: int = 1000
+    weight_range: float = 5.0  # parameters lie in [-weight_range, weight_range]
 
 
 class Algorithm(Component, abc.ABC):

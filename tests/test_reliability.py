@@ -32,6 +32,11 @@ def _wait_for_generation(run_dir, generation, process, timeout=300):
     raise AssertionError(f"the run never reached generation {generation}")
 
 
+def _small_reach(engine, trials, duration):
+    return farsa.compile(farsa.compose(["+robot=icub", "+task=reach", f"task.trials={trials}", f"task.duration_s={duration}",
+                                        f"engine={engine}"]))
+
+
 def _trajectory(run_dir):
     run = open_run(run_dir)
     return [g["best"] for g in run.generations], run.best_genome()
@@ -112,8 +117,7 @@ def test_a_torn_log_is_read_and_recovered(tmp_path):
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
 def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
-    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=6", "task.duration_s=2",
-                                              f"engine={engine}"]))
+    experiment = _small_reach(engine, 6, 2)
     params = np.random.default_rng(0).uniform(-5, 5, (3, 46))
     trials = experiment.task.training_trials(np.random.default_rng(1))
     _, clean, _ = experiment.evaluate(params, trials)
@@ -151,8 +155,7 @@ def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
 def test_results_do_not_depend_on_the_batch(engine):
-    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=10", "task.duration_s=3",
-                                              f"engine={engine}"]))
+    experiment = _small_reach(engine, 10, 3)
     params = np.random.default_rng(0).uniform(-5, 5, (6, 46))
     trials = experiment.task.training_trials(np.random.default_rng(1))
     together = experiment.evaluate(params, trials)[0]

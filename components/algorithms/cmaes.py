@@ -20,19 +20,16 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # pycma warns that matplotlib is absent; plots are not ours
     import cma
 
-from farsa.algorithm import Algorithm
-from farsa.component import ComponentConfig
+from farsa.algorithm import Algorithm, AlgorithmConfig
 from farsa.errors import require
 from farsa.registry import register
 
 
 @dataclasses.dataclass
-class CmaesConfig(ComponentConfig):
+class CmaesConfig(AlgorithmConfig):
     name: str = "cmaes"
-    generations: int = 1000
     population: int = 40
     sigma0: float = 1.0
-    weight_range: float = 5.0
 
 
 @register("algorithm", "cmaes")

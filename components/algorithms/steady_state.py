@@ -12,19 +12,17 @@ import dataclasses
 
 import numpy as np
 
-from farsa.algorithm import Algorithm
-from farsa.component import ComponentConfig
+from farsa.algorithm import Algorithm, AlgorithmConfig
 from farsa.errors import require
 from farsa.registry import register
 
 
 @dataclasses.dataclass
-class SteadyStateConfig(ComponentConfig):
+class SteadyStateConfig(AlgorithmConfig):
     name: str = "steady_state"
     generations: int = 5000
     parents: int = 20
     mutation_rate: float = 0.05  # per bit
-    weight_range: float = 5.0
 
 
 @register("algorithm", "steady_state")
