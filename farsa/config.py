@@ -13,7 +13,7 @@ from hydra import initialize_config_module
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException, MissingConfigException
-from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf import DictConfig, OmegaConf
 
 from . import registry, schema
 from .errors import ConfigKeyError, FarsaError, closest
@@ -130,11 +130,3 @@ def resolved_yaml(cfg: DictConfig) -> str:
     plain = OmegaConf.to_container(cfg, resolve=True)
     plain.pop("hydra", None)
     return OmegaConf.to_yaml(plain)
-
-
-def with_overrides(cfg: DictConfig, overrides: dict) -> DictConfig:
-    cfg = cfg.copy()
-    with open_dict(cfg):
-        for key, value in overrides.items():
-            OmegaConf.update(cfg, key, value, merge=False)
-    return cfg

@@ -14,7 +14,7 @@ import dataclasses
 from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf
 from omegaconf import errors as oc_errors
 
 from . import registry
@@ -89,7 +89,3 @@ def component_config(kind: str, entry: Any, where: str) -> tuple[type, DictConfi
     except oc_errors.OmegaConfBaseException as err:
         raise ConfigKeyError(f"{where}: {describe_error(err)}") from None
     return cls, merged
-
-
-def as_list(value: Any) -> list:
-    return list(value) if isinstance(value, (list, ListConfig)) else [value]

@@ -10,7 +10,6 @@ RIGHT_ARM_JOINTS = tuple(f"r_{j}" for j in ARM_JOINTS)
 JOINTS = TORSO_JOINTS + NECK_JOINTS + LEFT_ARM_JOINTS + RIGHT_ARM_JOINTS
 
 HAND_FRAME_SITES = ("l_hand_dh_frame", "r_hand_dh_frame")
-PALM_SITES = ("l_palm", "r_palm")
 
 # Palm centre in the hand DH frame (metres). iKin puts the arm's end-effector at the palm
 # centre; the official hand mesh's median vertex lies within 2 cm of it.

@@ -28,23 +28,6 @@ CONTACT = dict(friction=[1.5, 0.02, 0.0001], condim=4, solref=[0.01, 1], solimp=
 HAND_RGBA = [0.3, 0.3, 0.35, 1]
 
 
-def flexion_joints() -> list[tuple[str, float]]:
-    """(joint name, full-closure angle in degrees) of every flexion joint."""
-    joints = [(f"r_{finger}_{i + 1}", CLOSURE_DEG[i]) for finger in FINGERS for i in range(3)]
-    return joints + [(f"r_thumb_{i + 1}", THUMB_CLOSURE_DEG[i]) for i in range(2)]
-
-
-def touch_sites() -> list[str]:
-    return [f"r_{f}_tip" for f in ("thumb",) + FINGERS] + [f"r_palm_{i}" for i in range(1, 5)]
-
-
-def finger_geoms() -> dict[str, list[str]]:
-    """Each digit's geoms, for counting the fingers that touch an object."""
-    digits = {f: [f"r_{f}_{i + 1}_geom" for i in range(3)] for f in FINGERS}
-    digits["thumb"] = [f"r_thumb_{i + 1}_geom" for i in range(2)]
-    return digits
-
-
 def _chain(parent, prefix: str, lengths, closures, axis, direction) -> None:
     """Phalanges along `direction`, each on a hinge about `axis` at its base."""
     body = parent
