@@ -16,7 +16,7 @@ distance_scale: 0.04
 success_distance: 0.05
 hand_site: l_palm
 settle:              # end a trial early once the arm is still: 0.1 deg/s for 10 steps
-  speed: 0.1         # cut 57 % of the steps in a probe, results unchanged;
+  speed: 0.1         # cut ~70 % of the steps of random genomes here, mean distance change 3e-5 m;
   steps: 10          # steps: 0 runs every trial the full 17.5 s
 incremental_threshold:
   start: 0.05
