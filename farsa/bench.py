@@ -127,12 +127,7 @@ def run(quick: bool) -> list[dict]:
         if quick:
             extra += ["task.duration_s=4"] if case.startswith("reach-") else ["task.trial_steps=40"]
         for threads in sorted({1, cores}):
-            thread_key = "engine.threads" if "dynamic" in case else None
-            cfg_overrides = overrides + extra + ([f"{thread_key}={threads}"] if thread_key else [])
-            if not thread_key:
-                import numba
-
-                numba.set_num_threads(threads)
+            cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
             nsim = individuals * len(next(iter(experiment.task.training_trials(np.random.default_rng(1)).values())))
             steps_per_s, x_real_time, controls = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)

@@ -4,3 +4,4 @@ defaults:
   - _self_
 
 name: kinematic
+threads: 0  # 0: all cores

@@ -20,13 +20,14 @@ import numba
 import numpy as np
 
 from ..component import Component, ComponentConfig
-from ..errors import FarsaError
+from ..errors import FarsaError, require
 from ..registry import register
 
 
 @dataclasses.dataclass
 class KinematicEngineConfig(ComponentConfig):
     name: str = "kinematic"
+    threads: int = 0  # 0: every core
 
 
 def _quat_to_matrix(quat: np.ndarray) -> np.ndarray:
@@ -38,11 +39,15 @@ def _quat_to_matrix(quat: np.ndarray) -> np.ndarray:
 @register("engine", "kinematic")
 class KinematicEngine(Component):
     Config = KinematicEngineConfig
-    threads = 1
 
     def configure(self, arena, control_dt: float) -> None:
+        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
         self.control_dt = control_dt
         self.substeps = 1
+
+    @property
+    def threads(self) -> int:
+        return min(self.cfg.threads or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS)
 
     def check(self, model: mujoco.MjModel, fields=()) -> None:
         """Refuse, at compile time, a world this engine cannot run."""
@@ -97,6 +102,7 @@ class KinematicEngine(Component):
         self.failed[:] = False
 
     def forward(self, ids=None) -> None:
+        numba.set_num_threads(self.threads)
         active = np.ones(self.nsim, dtype=np.bool_) if ids is None else np.isin(np.arange(self.nsim), ids)
         _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, active, *self._arrays)
 
@@ -113,7 +119,8 @@ class KinematicEngine(Component):
         self.forward(ids)
 
     def describe(self) -> dict:
-        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations"}
+        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations",
+                "threads": self.threads}
 
 
 @numba.njit(parallel=True, cache=True)
