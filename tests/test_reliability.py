@@ -65,13 +65,14 @@ def test_kill_9_anywhere_then_resume_is_bit_identical(tmp_path, uninterrupted):
     np.testing.assert_array_equal(genome, uninterrupted[1])
 
 
-def test_sigterm_stops_at_a_safe_point_and_resume_finishes(tmp_path, uninterrupted):
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_sigterm_or_sigint_stops_at_a_safe_point_and_resume_finishes(tmp_path, uninterrupted, signum):
     run_dir = tmp_path / "run"
     process = _start(RUN + [f"hydra.run.dir={run_dir}"], tmp_path)
     _wait_for_generation(run_dir, 3, process)
-    process.send_signal(signal.SIGTERM)
+    process.send_signal(signum)
     _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 128 + signal.SIGTERM and "resume" in stderr
+    assert process.returncode == 128 + signum and "resume" in stderr
     with open(run_dir / "run.mcap", "rb") as stream:  # finished: indexed, with a summary
         assert make_reader(stream).get_summary() is not None
     assert not open_run(run_dir).torn
