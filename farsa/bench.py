@@ -154,7 +154,7 @@ def grasp_contact_rate(threads: int) -> dict:
     from farsa.components.tasks.reach_grasp import scripted_grasp
 
     experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", f"engine.threads={threads}"]))
-    balls = experiment.task._balls(np.random.default_rng(0), 40)
+    balls = experiment.task.ball_positions(np.random.default_rng(0), 40)
     timing, step = [], experiment.engine.step
 
     def timed(ids=None):

@@ -62,7 +62,7 @@ def test_neck_reflex_centres_the_ball_in_the_image():
     step = experiment.network.step
     experiment.network.step = lambda x: (seen.append(x[:, -2:].copy()), step(x))[1]
     # all evolved weights 0 and motor biases such that the arm is held near its start (0.5 = mid-range)
-    balls = experiment.task._balls(np.random.default_rng(1), 4)
+    balls = experiment.task.ball_positions(np.random.default_rng(1), 4)
     experiment.evaluate(np.zeros((1, experiment.num_parameters)), {"ball": balls})
     start, end = np.abs(seen[0] - 0.5), np.abs(seen[-1] - 0.5)
     assert end[:, 0].max() < 0.05 < start[:, 0].max()  # horizontally centred

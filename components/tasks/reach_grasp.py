@@ -133,17 +133,18 @@ class ReachGrasp(Component):
         self.hand = hands[0]
 
     # -- trials -------------------------------------------------------------------------
-    def _balls(self, rng: np.random.Generator, count: int) -> np.ndarray:
+    def ball_positions(self, rng: np.random.Generator, count: int) -> np.ndarray:
+        """count ball centres on the table, in the areas in turn, each at random in its square."""
         c = self.cfg
         area = np.asarray(c.areas)[np.arange(count) % len(c.areas)]  # areas in turn, so each gets its share
         xy = area + rng.uniform(-c.area_side / 2, c.area_side / 2, size=(count, 2))
         return np.column_stack([xy, np.full(count, c.table_top + c.ball_radius)])
 
     def training_trials(self, rng: np.random.Generator) -> dict:
-        return {"ball": self._balls(rng, self.trials)}
+        return {"ball": self.ball_positions(rng, self.trials)}
 
     def post_evaluation_trials(self) -> dict:
-        return {"ball": self._balls(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
+        return {"ball": self.ball_positions(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
         balls = np.tile(trials["ball"], (individuals, 1))
