@@ -17,6 +17,7 @@ import numpy as np
 from ..component import Component, ComponentConfig
 from ..errors import FarsaError, require
 from ..registry import register
+from . import running
 
 
 # MuJoCo's warnings that a simulation has gone numerically bad (NaN, Inf or huge values)
@@ -97,7 +98,7 @@ class DynamicEngine(Component):
         blow up (its clock restarts) and raises for others; both are marked failed, stop
         stepping, and the task scores them as its worst.
         """
-        ids = np.flatnonzero(~self.failed) if ids is None and self.failed.any() else ids
+        ids = running(ids, self.failed)
         expected = (self.time if ids is None else self.time[ids]) + self.substeps * self.cfg.timestep * 0.999
         try:
             self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..component import Component, ComponentConfig
 from ..errors import FarsaError, require
+from . import running
 from ..registry import register
 
 
@@ -61,6 +62,7 @@ class KinematicEngine(Component):
             raise FarsaError("engine=kinematic needs every actuator to be a joint position servo; use engine=dynamic")
 
     def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
+        numba.set_num_threads(self.threads)  # numba's pool is per process: set it for this experiment
         if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
             return
         self.check(model, fields)
@@ -75,6 +77,7 @@ class KinematicEngine(Component):
         self.xmat = np.tile(np.eye(3), (nsim, model.nbody, 1, 1))
         self.site_xpos = np.zeros((nsim, model.nsite, 3))
         self.failed = np.zeros(nsim, dtype=bool)
+        self._all = np.ones(nsim, dtype=np.bool_)
         self.servo_qpos = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         self.servo_dof = model.jnt_dofadr[model.actuator_trnid[:, 0]]
         parent = model.body_parentid.astype(np.int64)
@@ -102,12 +105,16 @@ class KinematicEngine(Component):
         self.failed[:] = False
 
     def forward(self, ids=None) -> None:
-        numba.set_num_threads(self.threads)
-        active = np.ones(self.nsim, dtype=np.bool_) if ids is None else np.isin(np.arange(self.nsim), ids)
+        if ids is None:
+            active = self._all
+        else:
+            active = np.zeros(self.nsim, dtype=np.bool_)
+            active[ids] = True
         _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, active, *self._arrays)
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are."""
+        ids = running(ids, self.failed)
         previous = self.qpos[:, self.servo_qpos].copy()
         if ids is None:
             self.qpos[:, self.servo_qpos] = self.ctrl
