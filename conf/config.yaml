@@ -12,6 +12,13 @@ resume: false   # true: continue the run in hydra.run.dir from its checkpoint
 test:
   run: null     # action=test: the run dir whose best individual is post-evaluated
   engine: null  # action=test: another engine to post-evaluate on (kinematic | dynamic)
+  lesion: []    # action=test: neurons silenced (output 0), e.g. [hidden.2, motor.0]
+  clamp: null   # action=test: neurons fixed at a value, e.g. {motor.3: 0.5}
+replay:         # full trials of the best individual, for Foxglove and videos: <run dir>/replays/
+  on_improvement: true  # whenever the best fitness improves
+  at_end: true          # and the last generation's best
+  every: 0              # and every N generations (0: no)
+  trial: 0              # which of the generation's trials
 
 hydra:
   callbacks:

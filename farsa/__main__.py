@@ -72,7 +72,8 @@ def run(cfg: DictConfig) -> int:
 
 
 # keys that may change on resume: they do not change results
-RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine")
+RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine", "test.lesion",
+                     "test.clamp", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial")
 
 
 def _flatten(tree, prefix="") -> dict:
@@ -93,7 +94,8 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
     _, meta = load(run_dir)
     before = _flatten(OmegaConf.to_container(OmegaConf.create(meta["config"])))
     now = _flatten(OmegaConf.to_container(OmegaConf.create(resolved_yaml(cfg))))
-    changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k) and k not in RESUMABLE_CHANGES)
+    changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k)
+                     and not any(k == free or k.startswith(free + ".") for free in RESUMABLE_CHANGES))
     if changed:
         shown = ", ".join(f"{k} ({before.get(k)!r} -> {now.get(k)!r})" for k in changed[:4])
         raise FarsaError(f"cannot resume {run_dir}: the config differs on {shown}; only "
@@ -106,40 +108,24 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
 def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     from .config import resolved_yaml
     from .evolution import summary
-    from .experiment import Experiment
+    from .rerun import neuron_clamp, rebuild
     from .runlog import RunLog
     from .runread import RunRecord
 
     if not cfg.test.run:
         raise FarsaError("action=test needs test.run=<run dir of an earlier run>")
     record = RunRecord(cfg.test.run)
-    run_cfg = record.config
-    if cfg.test.engine:
-        run_cfg.engine = engine_config(cfg.test.engine)
-    experiment = Experiment(run_cfg)
+    clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
+    experiment = rebuild(record, engine=cfg.test.engine, clamp=clamp)
     report = experiment.post_evaluate(record.best_genome())
-    print(f"post-evaluation of {record.path}: {summary(report)}")
-    runlog = RunLog(run_dir / "run.mcap", resolved_yaml(record.config), [f"test.run={cfg.test.run}"])
+    changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
+    print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
+    runlog = RunLog(run_dir / "run.mcap", resolved_yaml(experiment.cfg), changes)
     try:
-        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path)})
+        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp})
     finally:
         runlog.finish()
     return 0
-
-
-def engine_config(name: str) -> DictConfig:
-    """The shipped YAML option of the engine group called name."""
-    import importlib.resources
-
-    from .config import CONFIG_MODULE, groups
-    from .errors import closest
-
-    options = groups()["engine"]
-    if name not in options:
-        raise FarsaError(f"unknown engine '{name}'{closest(name, options)}; available: {', '.join(options)}")
-    cfg = OmegaConf.create((importlib.resources.files(CONFIG_MODULE) / "engine" / f"{name}.yaml").read_text())
-    cfg.pop("defaults", None)
-    return cfg
 
 
 def format_graph(graph: dict) -> str:

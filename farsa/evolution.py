@@ -18,7 +18,9 @@ import numpy as np
 from . import checkpoint
 from .config import resolved_yaml
 from .progress import Progress
+from .replay import ReplayPolicy
 from .runlog import RunLog
+from .runread import RunRecord
 
 log = logging.getLogger("farsa")
 
@@ -75,9 +77,11 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         experiment.task.restore_curriculum(meta["task"])
         history, start = meta["history"], meta["generation"] + 1
         log.info("resuming %s at generation %d", run_dir, start + 1)
-    runlog = None
+    runlog = replays = None
     if run_dir is not None:
-        runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml)
+        first_start = RunRecord(run_dir).start_ns if resume else None
+        runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
+        replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)
     result = {}
     try:
         with _stop_on_signals() as received:
@@ -85,7 +89,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
             log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,
                      experiment.algorithm_cfg.name, experiment.task.name)
             for generation in range(start, generations):
-                stats = _generation(experiment, algorithm, seed, generation, runlog)
+                stats = _generation(experiment, algorithm, seed, generation, runlog, replays)
                 history.append(stats)
                 if run_dir is not None:
                     arrays, algorithm_meta = algorithm.state()
@@ -110,12 +114,15 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
     return result
 
 
-def _generation(experiment, algorithm, seed: int, generation: int, runlog) -> dict:
+def _generation(experiment, algorithm, seed: int, generation: int, runlog, replays=None) -> dict:
     started = time.perf_counter()
     params = algorithm.ask()
     trials = experiment.task.training_trials(trial_rng(seed, generation))
     fitness, per_trial, details = experiment.evaluate(params, trials)
     algorithm.tell(fitness)
+    wall_s = time.perf_counter() - started
+    if replays is not None:  # before the curriculum moves on: the replay scores as the generation did
+        replays.after_tell(generation, algorithm, trials)
     experiment.task.end_generation(fitness, per_trial, details)
     stats = {
         "generation": generation,
@@ -126,7 +133,7 @@ def _generation(experiment, algorithm, seed: int, generation: int, runlog) -> di
         "evaluations": int(fitness.size),
         "trials_per_individual": int(per_trial.shape[1]),
         "unstable_trials": int(details["unstable"].sum()),
-        "wall_s": round(time.perf_counter() - started, 4),
+        "wall_s": round(wall_s, 4),
     } | experiment.task.curriculum_state()
     if runlog:
         champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial

@@ -1,6 +1,7 @@
 """The run log: `<run dir>/run.mcap`, low-rate data as JSON messages.
 
-- metadata `farsa.config` (the resolved YAML), `farsa.overrides`, `farsa.versions`;
+- metadata `farsa.config` (the resolved YAML), `farsa.overrides`, `farsa.versions`, `farsa.run`
+  (`start_ns`: when the run first started, the zero of its replays' clocks);
 - attachment `model.xml`, the compiled world;
 - `/farsa/generation`: one message per generation (fitness stats, curriculum state);
 - `/farsa/best`: the best genome of each generation;
@@ -57,7 +58,8 @@ def versions() -> dict[str, str]:
 
 
 class RunLog:
-    def __init__(self, path: pathlib.Path, config_yaml: str, overrides: list[str], model_xml: str | None = None):
+    def __init__(self, path: pathlib.Path, config_yaml: str, overrides: list[str], model_xml: str | None = None,
+                 run_start_ns: int | None = None):
         self.path = pathlib.Path(path)
         self.file = open(self.path, "xb")  # never overwrite an earlier run
         self.writer = Writer(self.file, compression=CompressionType.ZSTD)
@@ -71,10 +73,11 @@ class RunLog:
         self.writer.add_metadata("farsa.config", {"yaml": config_yaml})
         self.writer.add_metadata("farsa.overrides", {"json": json.dumps(list(overrides))})
         self.writer.add_metadata("farsa.versions", versions())
+        self.run_start_ns = int(run_start_ns or time.time_ns())
+        self.writer.add_metadata("farsa.run", {"start_ns": str(self.run_start_ns)})
         if model_xml is not None:
             now = time.time_ns()
             self.writer.add_attachment(now, now, "model.xml", "application/xml", model_xml.encode())
-        self.start_ns = time.time_ns()
         self.flush()
 
     def write(self, topic: str, payload: dict) -> None:

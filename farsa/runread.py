@@ -1,4 +1,4 @@
-"""Reading a run back: its config, its generations and its best genomes.
+"""Reading a run back: its config, its generations, its best genomes and its replays.
 
 A run's log is run.mcap, plus run.part01.mcap, ... for each resume, read in order. A
 file torn by a kill (no summary, a partial last record) is read record by record up to
@@ -44,6 +44,7 @@ class RunRecord:
         self.metadata: dict[str, dict] = {}
         self.messages: dict[str, list[dict]] = {}
         self.torn: list[pathlib.Path] = []
+        self.first_log_ns: int | None = None
         for part in self.parts:
             self._read(part)
 
@@ -56,6 +57,8 @@ class RunRecord:
                 channels[record.id] = record.topic
             elif isinstance(record, Message):
                 self.messages.setdefault(channels[record.channel_id], []).append(json.loads(record.data))
+                if self.first_log_ns is None:
+                    self.first_log_ns = record.log_time
             elif isinstance(record, Metadata):
                 self.metadata.setdefault(record.name, dict(record.metadata))
             elif isinstance(record, (DataEnd, Footer)):
@@ -75,11 +78,30 @@ class RunRecord:
         return [latest[g] for g in sorted(latest)]
 
     @property
-    def generations(self) -> list[dict]:
-        return self._by_generation("/farsa/generation")
+    def generations(self):
+        """A pandas DataFrame: one row per generation, a column per /farsa/generation field."""
+        import pandas as pd
+
+        return pd.DataFrame.from_records(self._by_generation("/farsa/generation"))
+
+    @property
+    def best(self) -> list[dict]:
+        """The /farsa/best records, one per generation: genome, fitness, champion's trials."""
+        return self._by_generation("/farsa/best")
+
+    @property
+    def start_ns(self) -> int:
+        """When the run first started (ns since the epoch): the zero of its replays' clocks."""
+        start = self.metadata.get("farsa.run", {}).get("start_ns")
+        return int(start) if start else int(self.first_log_ns or 0)
+
+    @property
+    def replays(self) -> list[pathlib.Path]:
+        """The run's replay logs (replays/gen*_trial*.mcap), oldest generation first."""
+        return sorted((self.dir / "replays").glob("gen*_trial*.mcap"))
 
     def best_genome(self, generation: int | None = None) -> np.ndarray:
-        best = self._by_generation("/farsa/best")
+        best = self.best
         if not best:
             raise FarsaError(f"{self.path} has no best individual yet (no generation finished)")
         chosen = best[-1] if generation is None else next((b for b in best if b["generation"] == generation), None)

@@ -11,7 +11,7 @@ of the component each entry names.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Optional
+from typing import Any, List, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
@@ -27,6 +27,17 @@ GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorith
 class TestConfig:
     run: Optional[str] = None  # the run dir whose best individual to post-evaluate
     engine: Optional[str] = None  # post-evaluate on this engine instead of the run's own
+    lesion: List[str] = dataclasses.field(default_factory=list)  # neurons silenced (output 0): hidden.2, motor.0
+    clamp: Any = None  # neurons fixed at a value, {motor.3: 0.5} (Any: OmegaConf cannot merge into a None dict)
+
+
+@dataclasses.dataclass
+class ReplayConfig:
+    # which full trials of the best individual go to <run dir>/replays/ (see farsa/replay.py)
+    on_improvement: bool = True  # each generation whose best fitness beats every earlier one
+    at_end: bool = True  # the last generation's best
+    every: int = 0  # also every N generations; 0: no
+    trial: int = 0  # which of the generation's trials
 
 
 @dataclasses.dataclass
@@ -35,6 +46,7 @@ class FarsaConfig:
     action: str = "evolve"  # evolve | compile | test
     resume: bool = False
     test: TestConfig = dataclasses.field(default_factory=TestConfig)
+    replay: ReplayConfig = dataclasses.field(default_factory=ReplayConfig)
     robot: Any = None
     task: Any = None
     network: Any = None

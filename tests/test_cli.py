@@ -91,10 +91,10 @@ def test_run_log_then_action_test_post_evaluates_the_best(tmp_path):
     assert record.metadata["farsa.versions"]["mujoco"].startswith("4")
     assert "encoding: unsteady" in record.metadata["farsa.config"]["yaml"]
     gens = record.generations
-    assert [g["generation"] for g in gens] == [0, 1]
+    assert gens["generation"].tolist() == [0, 1]
     for key in ("best", "mean", "min", "std", "evaluations", "wall_s"):
-        assert key in gens[0]
-    assert gens[0]["evaluations"] == 40
+        assert key in gens.columns
+    assert gens["evaluations"].iloc[0] == 40
     logged = record.post_evaluation
     assert 0.0 <= logged["reached_percent"] <= 100.0 and len(logged["distances_m"]) == 2304
 

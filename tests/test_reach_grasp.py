@@ -122,7 +122,7 @@ def test_two_generation_run_writes_a_valid_log(tmp_path):
                         "task.post_evaluation_trials=8", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-2000:]
     record = RunRecord(run_dir)
-    assert [g["trials"] for g in record.generations] == [4, 4]
+    assert record.generations["trials"].tolist() == [4, 4]
     best = record.messages["/farsa/best"][-1]
     assert len(best["genome"]) == 199
     for key in ("D", "T", "O", "C", "Q", "G", "success"):

@@ -39,7 +39,7 @@ def _small_reach(engine, trials, duration):
 
 def _trajectory(run_dir):
     run = open_run(run_dir)
-    return [g["best"] for g in run.generations], run.best_genome()
+    return run.generations["best"].tolist(), run.best_genome()
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +57,7 @@ def test_kill_9_anywhere_then_resume_is_bit_identical(tmp_path, uninterrupted):
     time.sleep(random.Random().uniform(0.0, 0.3))  # mid-generation, or mid-checkpoint
     process.send_signal(signal.SIGKILL)
     process.wait()
-    assert open_run(run_dir).generations  # the torn log is readable up to its last flush
+    assert len(open_run(run_dir).generations)  # the torn log is readable up to its last flush
     resumed = run_farsa(RUN + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     best, genome = _trajectory(run_dir)
@@ -94,7 +94,7 @@ def test_resume_refuses_a_changed_config_and_a_finished_run(tmp_path):
     assert done.returncode == 2 and "already finished 2 generations" in done.stderr
     longer = run_farsa(RUN[:-1] + ["algorithm.generations=3", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert longer.returncode == 0, longer.stderr[-2000:]
-    assert [g["generation"] for g in open_run(run_dir).generations] == [0, 1, 2]
+    assert open_run(run_dir).generations["generation"].tolist() == [0, 1, 2]
 
 
 def test_a_torn_log_is_read_and_recovered(tmp_path):
@@ -105,7 +105,7 @@ def test_a_torn_log_is_read_and_recovered(tmp_path):
     torn_dir.mkdir()
     (torn_dir / "run.mcap").write_bytes(whole[: int(len(whole) * 0.85)])  # the summary is gone
     run = open_run(torn_dir)
-    assert run.torn and [g["generation"] for g in run.generations] == [0, 1, 2]
+    assert run.torn and run.generations["generation"].tolist() == [0, 1, 2]
     result = subprocess.run([sys.executable, "-m", "farsa.recover", str(torn_dir / "run.mcap")], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     with open(torn_dir / "run.mcap", "rb") as stream:

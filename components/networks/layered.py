@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from typing import Dict, List, Optional
+from typing import Any, Dict, List
 
 import numpy as np
 
@@ -44,7 +44,7 @@ class LayeredConfig(ComponentConfig):
     frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
     circuits: List[CircuitConfig] = dataclasses.field(default_factory=list)
     # lesions: neuron label ("hidden.2") -> the value its output is clamped to
-    clamp: Optional[Dict[str, float]] = None
+    clamp: Any = None  # Any: OmegaConf cannot merge a dict into a None typed dict
 
 
 @registry.register("network", "layered")

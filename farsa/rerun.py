@@ -1,0 +1,83 @@
+"""Running a logged run's individuals again: for action=test, replays and analysis.
+
+The experiment is rebuilt from the run's own resolved config, optionally on another
+engine or with neurons lesioned (output 0) or clamped (output fixed), FARSA's lesion
+and mixer tools. A generation's training trials are drawn again from the run's seed,
+with the curriculum as it stood when that generation was evaluated.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+
+from omegaconf import DictConfig, OmegaConf
+
+from .errors import FarsaError, closest
+from .runread import RunRecord
+
+
+def engine_config(name: str) -> DictConfig:
+    """The shipped YAML option of the engine group called name."""
+    from .config import CONFIG_MODULE, groups
+
+    options = groups()["engine"]
+    if name not in options:
+        raise FarsaError(f"unknown engine '{name}'{closest(name, options)}; available: {', '.join(options)}")
+    cfg = OmegaConf.create((importlib.resources.files(CONFIG_MODULE) / "engine" / f"{name}.yaml").read_text())
+    cfg.pop("defaults", None)
+    return cfg
+
+
+def neuron_clamp(lesion=(), clamp=None) -> dict[str, float]:
+    """Lesions (neurons silenced: output 0) and clamps (output fixed) as one label -> value map."""
+    merged = {str(label): 0.0 for label in lesion or ()}
+    for label, value in dict(clamp or {}).items():
+        if str(label) in merged:
+            raise FarsaError(f"neuron '{label}' is both lesioned and clamped; give it in one of test.lesion, test.clamp")
+        merged[str(label)] = float(value)
+    return merged
+
+
+def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None):
+    """The run's experiment, as compiled for it, on `engine` if given, with `clamp` on the network."""
+    from .experiment import Experiment
+
+    cfg = run.config
+    if engine:
+        cfg.engine = engine_config(engine)
+    if clamp:
+        cfg.network.clamp = {**(cfg.network.get("clamp") or {}), **clamp}
+    return Experiment(cfg)
+
+
+def generation_trials(run: RunRecord, experiment, generation: int) -> dict:
+    """Generation `generation`'s training trials, drawn as the run drew them."""
+    from .evolution import trial_rng
+
+    done = run.generations
+    if not len(done) or generation not in set(done["generation"]):
+        last = int(done["generation"].iloc[-1]) if len(done) else -1
+        raise FarsaError(f"{run.dir} has no generation {generation}; it has 0..{last}")
+    keys = list(experiment.task.curriculum_state())
+    before = done[done["generation"] == generation - 1]
+    if keys and len(before):  # the state the previous generation left (its record is logged after it)
+        experiment.task.restore_curriculum({k: before[k].iloc[0].item() for k in keys if k in before})
+    return experiment.task.training_trials(trial_rng(int(run.config.seed), generation))
+
+
+def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, experiment=None):
+    """The best individual's trial at `generation` (default: the last): its replay log if the run
+    recorded one, else simulated again now (and the same, as the run is deterministic)."""
+    from .replay import read_replay, record_trial, replay_path
+
+    best = run.best
+    if not best:
+        raise FarsaError(f"{run.path} has no best individual yet (no generation finished)")
+    generation = best[-1]["generation"] if generation is None else generation
+    logged = replay_path(run.dir, generation, trial)
+    if logged.is_file() and experiment is None:
+        return read_replay(logged)
+    experiment = experiment or rebuild(run)
+    trials = generation_trials(run, experiment, generation)
+    return record_trial(experiment, run.best_genome(generation), trials, trial,
+                        info={"generation": generation, "source": str(run.dir)})
