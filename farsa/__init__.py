@@ -8,8 +8,10 @@
 
 from __future__ import annotations
 
-import warnings
+import os
 import pathlib
+import sys
+import warnings
 
 # conf/, components/ and robots/ sit beside farsa/ in a checkout; an install maps them to
 # farsa.conf, farsa.components and farsa.robots. In a plain checkout, find them here.
@@ -22,6 +24,11 @@ for _folder in ("conf", "components", "robots"):
 
 # dm_control probes for a display at import; headless machines need no warning about it
 warnings.filterwarnings("ignore", message=".*DISPLAY environment variable.*")
+
+# with no display, MuJoCo's offscreen renderer needs EGL (or OSMesa): the choice is made when
+# mujoco is first imported, so it is made here, unless the user has made it
+if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
 
 __version__ = "0.1.0"
 

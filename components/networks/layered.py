@@ -43,7 +43,7 @@ class LayeredConfig(ComponentConfig):
     # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
     frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
     circuits: List[CircuitConfig] = dataclasses.field(default_factory=list)
-    # lesions: neuron label ("hidden.2") -> the value its output is clamped to
+    # lesions and clamps: neuron label ("sensor.0", "hidden.2", "motor.1") -> its output, fixed
     clamp: Any = None  # Any: OmegaConf cannot merge a dict into a None typed dict
 
 
@@ -84,7 +84,7 @@ class Layered(Component):
             self.free[index] = False
             self.frozen_values[index] = value
         self.num_parameters = int(self.free.sum())
-        self._clamp = self._parse_clamp(cfg.clamp or {})
+        self.set_clamp(cfg.clamp or {})
 
     def _labels(self) -> list[str]:
         return [f"{block}[{','.join(map(str, idx))}]" for block, (_, shape) in self.blocks.items()
@@ -106,15 +106,22 @@ class Layered(Component):
         return {"inputs": found["sensor"], "outputs": found["actuator"], "weights": weights, "biases": biases,
                 "name": f"{circuit.sensor}->{circuit.actuator}"}
 
-    def _parse_clamp(self, clamp: dict) -> list[tuple[str, int, float]]:
+    def neuron_labels(self) -> list[str]:
+        """Every neuron a lesion or clamp can name."""
+        return [f"{layer}.{i}" for layer, size in (("sensor", self.n_in), ("hidden", self.n_hidden), ("motor", self.n_out))
+                for i in range(size)]
+
+    def set_clamp(self, clamp: dict) -> None:
+        """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
         parsed = []
         for label, value in clamp.items():
-            match = re.fullmatch(r"(hidden|motor)\.(\d+)", str(label))
-            size = {"hidden": self.n_hidden, "motor": self.n_out}.get(match.group(1)) if match else 0
+            match = re.fullmatch(r"(sensor|hidden|motor)\.(\d+)", str(label))
+            size = {"sensor": self.n_in, "hidden": self.n_hidden, "motor": self.n_out}.get(match.group(1)) if match else 0
             if not match or int(match.group(2)) >= size:
-                raise FarsaError(f"cannot clamp '{label}': use hidden.<0..{self.n_hidden - 1}> or motor.<0..{self.n_out - 1}>")
+                raise FarsaError(f"cannot clamp '{label}': use sensor.<0..{self.n_in - 1}>, "
+                                 f"hidden.<0..{self.n_hidden - 1}> or motor.<0..{self.n_out - 1}>")
             parsed.append((match.group(1), int(match.group(2)), float(value)))
-        return parsed
+        self._clamp = parsed
 
     def full_parameters(self, genomes: np.ndarray) -> np.ndarray:
         """(P, num_parameters) free parameters -> (P, num_total) with the frozen ones."""
@@ -148,6 +155,9 @@ class Layered(Component):
     def step(self, sensors: np.ndarray) -> np.ndarray:
         """sensors (P*T, n_in) -> motor outputs (P*T, n_out), all in [0, 1]."""
         x = sensors.reshape(self.P, self.T, self.n_in)
+        if any(layer == "sensor" for layer, _, _ in self._clamp):
+            x = x.copy()
+            self._apply_clamp("sensor", x)
         evolved = x if not self.circuits else x[..., self.evolved_in]
         if self.n_hidden:
             net = np.matmul(evolved, self.w_in_hidden) + self.b_hidden

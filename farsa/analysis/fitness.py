@@ -1,0 +1,50 @@
+"""`fitness RUN...|SWEEP`: best and mean fitness per generation; mean +- std over seeds.
+
+FARSA's statistics viewer: runs that differ only by seed form one condition, drawn as
+the mean of their best-so-far curves with a band of one standard deviation, and the
+mean of their population means dashed. A single run shows its own curves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plots import condition, figure, load_runs, output_path, save
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("runs", nargs="+", help="run dirs, or a sweep (multirun) dir")
+
+
+def run(args) -> list:
+    runs, where = load_runs(args.runs)
+    groups: dict[str, list] = {}
+    for r in runs:
+        if len(r.generations):
+            groups.setdefault(condition(r), []).append(r.generations)
+    fig, axes = figure()
+    ax = axes[0, 0]
+    colors = iter(["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9"] * 10)
+    for label, tables in groups.items():
+        color = next(colors)
+        length = min(len(t) for t in tables)  # seeds of one sweep may have run for different lengths
+        x = tables[0]["generation"].to_numpy()[:length] + 1
+        best = np.array([np.maximum.accumulate(t["best"].to_numpy()[:length]) for t in tables])
+        mean = np.array([t["mean"].to_numpy()[:length] for t in tables])
+        name = label if len(groups) > 1 else ""
+        if len(tables) == 1:
+            ax.plot(x, best[0], color=color, label=f"{name} best".strip())
+            ax.plot(x, mean[0], color=color, linestyle="--", label=f"{name} mean".strip())
+        else:
+            ax.plot(x, best.mean(axis=0), color=color, label=f"{name} best, mean of {len(tables)} seeds".strip())
+            ax.fill_between(x, best.mean(axis=0) - best.std(axis=0), best.mean(axis=0) + best.std(axis=0), color=color,
+                            alpha=0.2, linewidth=0)
+            ax.plot(x, mean.mean(axis=0), color=color, linestyle="--", label=f"{name} population mean".strip())
+        print(f"{label}: {len(tables)} run(s), {length} generations, final best {best[:, -1].mean():.4g}"
+              + (f" +- {best[:, -1].std():.3g}" if len(tables) > 1 else ""))
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness")
+    ax.set_title(f"fitness, {sum(map(len, groups.values()))} run(s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return [save(fig, output_path(args.out, where, "fitness.png"))]

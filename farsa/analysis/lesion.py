@@ -1,0 +1,78 @@
+"""`lesion RUN`: every single-neuron lesion of the best individual, and what each costs.
+
+Each sensor, hidden and motor neuron in turn is silenced (its output held at 0, as
+FARSA's lesion tool did) and the individual is post-evaluated; the plot shows the drop in
+post-evaluation fitness per neuron, the markdown table next to it the task's report.
+"""
+
+from __future__ import annotations
+
+import pathlib
+import time
+
+import numpy as np
+
+from ..errors import FarsaError
+from ..progress import duration
+from ..rerun import rebuild
+from . import open_run
+from .plots import figure, output_path, save
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("run", help="a run dir")
+    parser.add_argument("--layers", default="sensor,hidden,motor", help="which layers' neurons to lesion (comma-separated)")
+
+
+def headline(report: dict) -> tuple[str, float] | None:
+    """The task's main post-evaluation figure, if it has one."""
+    for key in ("reached_percent", "success_rate"):
+        if key in report:
+            return key, float(report[key])
+    return None
+
+
+def run(args) -> list:
+    record = open_run(args.run)
+    experiment = rebuild(record)
+    network = experiment.network
+    if not hasattr(network, "set_clamp"):
+        raise FarsaError(f"network '{network.name}' has no lesions (set_clamp)")
+    layers = [layer.strip() for layer in args.layers.split(",")]
+    neurons = [n for n in network.neuron_labels() if n.split(".")[0] in layers]
+    genome = record.best_genome()
+    baseline = experiment.post_evaluate(genome)
+    rows, started = [], time.perf_counter()
+    for i, neuron in enumerate(neurons):
+        network.set_clamp({neuron: 0.0})
+        rows.append((neuron, experiment.post_evaluate(genome)))
+        elapsed = time.perf_counter() - started
+        print(f"lesion {i + 1}/{len(neurons)} {neuron}: fitness {rows[-1][1]['fitness']:.4g} "
+              f"(baseline {baseline['fitness']:.4g})  ETA {duration(elapsed / (i + 1) * (len(neurons) - i - 1))}", flush=True)
+    network.set_clamp({})
+    drop = np.array([baseline["fitness"] - report["fitness"] for _, report in rows])
+    names = [neuron for neuron, _ in rows]
+
+    fig, axes = figure(size=(max(6.0, 0.35 * len(names) + 2), 4.2))
+    ax = axes[0, 0]
+    colors = ["C0" if n.startswith("sensor") else "C1" if n.startswith("hidden") else "C2" for n in names]
+    ax.bar(range(len(names)), drop, color=colors)
+    ax.set_xticks(range(len(names)), names, rotation=90, fontsize=7)
+    ax.axhline(0, color="k", linewidth=0.8)
+    ax.set_ylabel("post-evaluation fitness drop")
+    ax.set_title(f"single-neuron lesions (baseline fitness {baseline['fitness']:.4g})")
+    ax.grid(axis="y", alpha=0.3)
+    png = save(fig, output_path(args.out, pathlib.Path(args.run), "lesions.png"))
+
+    key = headline(baseline)
+    head = "| neuron | label | fitness | drop |" + (f" {key[0]} |" if key else "")
+    lines = [head, "|" + "---|" * (head.count("|") - 1),
+             f"| none | | {baseline['fitness']:.4g} | 0 |" + (f" {key[1]:.4g} |" if key else "")]
+    labels = dict(zip(network.neuron_labels(), network.inputs + [f"hidden {j}" for j in range(network.n_hidden)] + network.outputs))
+    for (neuron, report), d in zip(rows, drop):
+        value = headline(report)
+        lines.append(f"| {neuron} | {labels[neuron]} | {report['fitness']:.4g} | {d:.4g} |" + (f" {value[1]:.4g} |" if value else ""))
+    md = png.with_suffix(".md")
+    md.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return [png, md]

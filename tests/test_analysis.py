@@ -1,0 +1,203 @@
+"""Analysis over MCAP logs: the reader API, replays, the scripts, lesions and clamps."""
+
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from conftest import QUICK, run_farsa
+from farsa.analysis import open_run, open_sweep
+from farsa.replay import read_replay
+
+REACH = ["+robot=icub", "+task=reach"]
+
+
+@pytest.fixture(scope="module")
+def reach_run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("reach")
+    result = run_farsa(REACH + QUICK + [f"hydra.run.dir={base / 'run'}"], cwd=base)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return base / "run"
+
+
+@pytest.fixture(scope="module")
+def reach_sweep(tmp_path_factory):
+    """The four conditions of the paper's Figure 2, one short replication each."""
+    base = tmp_path_factory.mktemp("sweep")
+    result = run_farsa(["-m"] + REACH + QUICK + ["algorithm.generations=1", "task.encoding=steady,unsteady",
+                                                 "task.incremental=false,true", f"hydra.sweep.dir={base / 'sweep'}"], cwd=base)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return base / "sweep"
+
+
+@pytest.fixture(scope="module")
+def grasp_sweep(tmp_path_factory):
+    base = tmp_path_factory.mktemp("grasp")
+    result = run_farsa(["-m", "+robot=icub", "+task=reach_grasp", "algorithm.generations=2", "task.trial_steps=30",
+                        "task.post_evaluation_trials=6", "seed=1,2", f"hydra.sweep.dir={base / 'sweep'}"], cwd=base)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return base / "sweep"
+
+
+def analysis(*args):
+    result = subprocess.run([sys.executable, "-m", "farsa.analysis", *map(str, args)], capture_output=True, text=True,
+                            timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return result.stdout.strip().splitlines()
+
+
+def assert_picture(path):
+    from PIL import Image
+
+    image = np.asarray(Image.open(path).convert("RGB"))
+    assert image.shape[0] > 100 and image.shape[1] > 100
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10  # not blank, not one colour
+
+
+def test_open_run_reads_generations_genomes_post_evaluation_and_replays(reach_run):
+    run = open_run(reach_run)
+    generations = run.generations
+    assert generations["generation"].tolist() == [0, 1]
+    assert {"best", "mean", "min", "std", "evaluations", "wall_s"} <= set(generations.columns)
+    assert run.best_genome(generation=0).shape == (46,)
+    assert run.config.task.name == "reach" and run.post_evaluation["targets"] == 2304
+    assert [p.name for p in run.replays][-1] == "gen00001_trial000.mcap"  # the last generation is always recorded
+
+
+def test_open_sweep_has_one_row_per_job_with_its_overrides(reach_sweep):
+    jobs = open_sweep(reach_sweep).jobs
+    assert len(jobs) == 4
+    assert sorted(zip(jobs["task.encoding"], jobs["task.incremental"])) == [
+        ("steady", False), ("steady", True), ("unsteady", False), ("unsteady", True)]
+    assert set(jobs["status"]) == {"finished"} and jobs["post.reached_percent"].between(0, 100).all()
+
+
+def test_a_replay_round_trips_and_its_frames_are_consistent(reach_run):
+    from mcap.reader import make_reader
+    from mcap_protobuf.decoder import DecoderFactory
+
+    from farsa.rerun import rebuild
+
+    run = open_run(reach_run)
+    path = run.replays[0]
+    replay = read_replay(path)
+    # the first generation's best is its champion: the replay scores its trial 0 as evolution did
+    assert replay.fitness == pytest.approx(run.best[0]["trials"]["fitness"][0], abs=1e-6)
+    assert replay.info["generation"] == 0 and replay.info["start_ns"] == run.start_ns
+    steps = len(replay.time)
+    assert replay.qpos.shape == (steps, 6) and replay.sensors.shape == (steps, 3) and replay.motors.shape == (steps, 6)
+
+    model = rebuild(run).model
+    data = mujoco.MjData(model)
+    schemas, transforms, entities, joint_msgs = {}, [], [], 0
+    with open(path, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, decoded in reader.iter_decoded_messages(topics=["/tf", "/farsa/scene", "/joints"]):
+            schemas[channel.topic] = schema.name
+            if channel.topic == "/tf":
+                transforms.append((message.log_time, decoded))
+            elif channel.topic == "/farsa/scene":
+                entities = [e.frame_id for e in decoded.entities]
+            else:
+                joint_msgs += 1
+    assert schemas == {"/tf": "foxglove.FrameTransforms", "/farsa/scene": "foxglove.SceneUpdate",
+                       "/joints": "foxglove.JointStates"}
+    bodies = replay.info["bodies"]
+    assert len(transforms) == steps == joint_msgs and set(entities) <= set(bodies[1:])
+    for k in (0, steps // 2, steps - 1):
+        log_time, message = transforms[k]
+        assert log_time == run.start_ns + round((replay.time[k] - replay.time[0]) * 1e9)
+        data.qpos[:] = replay.qpos[k]
+        data.mocap_pos[:] = replay.mocap_pos[k]
+        mujoco.mj_kinematics(model, data)
+        assert [t.child_frame_id for t in message.transforms] == bodies[1:]
+        for body, t in enumerate(message.transforms, start=1):
+            assert np.allclose([t.translation.x, t.translation.y, t.translation.z], data.xpos[body], atol=1e-9)
+
+
+def test_fitness_plots_a_run_and_a_sweep(reach_run, reach_sweep):
+    assert_picture(analysis("fitness", reach_run)[-1])
+    out = analysis("fitness", reach_sweep, "--out", reach_sweep / "f.png")
+    assert out[-1] == str(reach_sweep / "f.png")
+    assert_picture(out[-1])
+
+
+def test_reach_accuracy_draws_figure_2(reach_sweep):
+    out = analysis("reach-accuracy", reach_sweep)
+    assert any(line.startswith("steady, incremental: 1 run(s)") for line in out)
+    assert_picture(out[-1])
+
+
+def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
+    out = analysis("grasp-success", grasp_sweep)
+    table, picture = out[-2], out[-1]
+    rows = [line for line in open(table).read().splitlines() if line.startswith("| ") and line[2].isdigit()]
+    assert [row.split("|")[2].strip() for row in rows] == ["1", "2"]  # one row per replication, with its seed
+    assert_picture(picture)
+
+
+def test_neurons_plots_every_layer(reach_run):
+    out = analysis("neurons", reach_run, "--trial", "1")
+    assert out[-1].endswith("neurons_gen00001_trial001.png")
+    assert_picture(out[-1])
+
+
+def test_replay_renders_a_video_that_moves(reach_run, tmp_path):
+    import imageio.v2 as imageio
+
+    out = analysis("replay", reach_run, "--generation", "0", "--out", tmp_path / "video.mp4")
+    frames = [frame for frame in imageio.get_reader(out[-1])]
+    assert len(frames) > 10 and frames[0].shape == (480, 640, 3)
+    assert all(len(np.unique(f[::8, ::8].reshape(-1, 3), axis=0)) > 10 for f in frames[::10])
+    assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 0.5  # the arm moved
+
+
+def test_lesion_script_plots_every_neuron(reach_run):
+    out = analysis("lesion", reach_run, "--layers", "hidden,motor")
+    png, md = out[-2], out[-1]
+    assert_picture(png)
+    lines = open(md).read().splitlines()
+    assert [line.split("|")[1].strip() for line in lines[3:]] == [f"hidden.{i}" for i in range(4)] + [f"motor.{i}" for i in range(6)]
+
+
+def test_lesions_change_only_what_they_cut(reach_experiment):
+    experiment, network = reach_experiment, reach_experiment.network
+    genome = np.random.default_rng(3).uniform(-5, 5, experiment.num_parameters)
+    labels = [network.labels[i] for i in np.flatnonzero(network.free)]
+    for k in range(network.n_out):
+        genome[labels.index(f"w_hidden_out[2,{k}]")] = 0.0  # hidden 2 reaches no motor
+        genome[labels.index(f"w_hidden_out[1,{k}]")] = 5.0  # hidden 1 drives every motor hard
+    trials = {"targets": experiment.task.reachable_targets[::16]}
+    baseline = experiment.post_evaluate(genome, trials)
+    try:
+        network.set_clamp({"hidden.2": 0.0})
+        silent = experiment.post_evaluate(genome, trials)
+        network.set_clamp({"hidden.1": 0.0})
+        cut = experiment.post_evaluate(genome, trials)
+    finally:
+        network.set_clamp({})
+    assert silent["distances_m"] == baseline["distances_m"]
+    assert cut["distances_m"] != baseline["distances_m"]
+
+
+def test_action_test_applies_lesions_and_clamps(reach_run, tmp_path):
+    base = REACH + ["action=test", f"test.run={reach_run}"]
+    plain = run_farsa(base + [f"hydra.run.dir={tmp_path / 'plain'}"], cwd=tmp_path)
+    clamped = run_farsa(base + ["test.clamp={motor.0: 1.0, motor.2: 0.0}", f"hydra.run.dir={tmp_path / 'clamped'}"], cwd=tmp_path)
+    assert plain.returncode == 0 and clamped.returncode == 0, clamped.stderr[-2000:]
+    before, after = (open_run(tmp_path / d).post_evaluation for d in ("plain", "clamped"))
+    assert after["clamp"] == {"motor.0": 1.0, "motor.2": 0.0} and after["distances_m"] != before["distances_m"]
+    bad = run_farsa(base + ["test.lesion=[hidden.7]", f"hydra.run.dir={tmp_path / 'bad'}"], cwd=tmp_path)
+    assert bad.returncode == 2 and bad.stderr.strip().splitlines()[-1] == \
+        "farsa: error: cannot clamp 'hidden.7': use sensor.<0..2>, hidden.<0..3> or motor.<0..5>"
+    both = run_farsa(base + ["test.lesion=[motor.1]", "test.clamp={motor.1: 0.5}"], cwd=tmp_path)
+    assert both.returncode == 2 and "both lesioned and clamped" in both.stderr
+
+
+def test_analysis_errors_are_one_line(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "farsa.analysis", "fitness", str(tmp_path / "none")],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.strip() == f"farsa.analysis fitness: error: {tmp_path / 'none'} is neither a run dir (with run.mcap) nor a sweep dir"
