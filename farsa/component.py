@@ -70,3 +70,22 @@ class Actuator(Device, abc.ABC):
     @abc.abstractmethod
     def write(self, sim, command: np.ndarray) -> None:
         """Apply motor-neuron outputs, (B, size) in [0, 1], to the simulations."""
+
+
+class Robot(Component):
+    """A robot: `build` returns a fresh MJCF tree; the compiler attaches one copy per robot.
+
+    Its elements are named in the world under the tree's model name ("icub/l_palm"; with
+    several robots "khepera0/", "khepera1/", ...). A free joint in the tree makes the
+    robot mobile; every other joint no actuator drives is welded at its posture.
+    """
+
+    gravity_compensation: ClassVar[bool] = False  # true: the bodies float, so servos need not hold them up
+    spacing: ClassVar[float] = 1.0  # m between copies as compiled, before a task places them
+
+    @abc.abstractmethod
+    def build(self):
+        """A fresh dm_control.mjcf RootElement of the robot."""
+
+    def describe(self) -> dict:
+        return {"name": self.name}

@@ -24,7 +24,8 @@ from .schema import component_config
 @dataclasses.dataclass
 class World:
     arena: mjcf.RootElement
-    robot: mjcf.RootElement
+    robot: mjcf.RootElement  # the copy being built (devices build into each copy in turn)
+    robots: list = dataclasses.field(default_factory=list)  # every copy, one per robot in the world
 
 
 def _axis_angle_quat(axis, angle) -> np.ndarray:
@@ -127,7 +128,12 @@ class Experiment:
 
     # -- compile --------------------------------------------------------------------
     def _compile_world(self) -> mujoco.MjModel:
-        robot_mjcf = self.robot.build()
+        count = int(getattr(self.task.cfg, "robots", 1))
+        if count < 1:
+            raise FarsaError(f"task.robots must be 1 or more, got {count}")
+        self.robot_count = count
+        copies = [self.robot.build() for _ in range(count)]
+        robot_mjcf = copies[0]
         robot_joints = {j.name for j in robot_mjcf.find_all("joint")}
         needed = list(self.task.required_joints()) + [j for d in self.devices for j in d.required_joints()]
         missing = sorted(set(needed) - robot_joints)
@@ -136,16 +142,24 @@ class Experiment:
                 f"task '{self.task.name}' needs joints that robot '{self.robot.name}' lacks: {', '.join(missing)}; "
                 f"the robot has: {', '.join(sorted(robot_joints))}"
             )
+        if count > 1:  # each copy gets its own namespace: khepera0/, khepera1/, ...
+            for i, copy in enumerate(copies):
+                copy.model = f"{copy.model}{i}"
+        self.prefixes = [f"{copy.model}/" for copy in copies]
+        self.prefix = self.prefixes[0]
         arena = mjcf.RootElement(model="farsa")
         arena.compiler.angle = "radian"
         arena.compiler.fusestatic = True  # links welded below collapse into their parents
         arena.option.gravity = [0, 0, -9.81]
         self.control_dt = 1.0 / self.task.cfg.control_hz
         self.engine.configure(arena, self.control_dt)
-        world = World(arena, robot_mjcf)
+        world = World(arena, robot_mjcf, copies)
         self.task.build(world)
-        for device in self.devices:
-            device.build(world)
+        for copy in copies:
+            world.robot = copy
+            for device in self.devices:
+                device.build(world)
+        world.robot = robot_mjcf
 
         sites = {s.name for s in robot_mjcf.find_all("site")} | {s.name for s in arena.find_all("site")}
         missing_sites = sorted(({s for d in self.devices for s in d.required_sites()} | set(self.task.required_sites())) - sites)
@@ -156,41 +170,46 @@ class Experiment:
 
         self.driven_joints = sorted({j for d in self.actuators for j in d.required_joints()})
         self.posture = {**self.robot.cfg.posture, **self.task.cfg.posture}
-        for joint in robot_mjcf.find_all("joint"):
-            if joint.name not in self.driven_joints:
-                weld_joint(joint, np.radians(self.posture.get(joint.name, 0.0)))
-        for geom in robot_mjcf.find_all("geom"):
-            # the robot's links touch the world, not each other (see robots/icub/README.md)
-            geom.contype, geom.conaffinity = 2, 1
-        frame = arena.attach(robot_mjcf)
-        frame.pos = list(self.robot.cfg.base_pos)
+        for i, copy in enumerate(copies):
+            for joint in copy.find_all("joint"):
+                # a free base is the robot's place in the world, not a posture to hold
+                if joint.name not in self.driven_joints and joint.tag != "freejoint" and joint.type != "free":
+                    weld_joint(joint, np.radians(self.posture.get(joint.name, 0.0)))
+            frame = arena.attach(copy)
+            # copies start side by side; the task puts them where each trial wants them
+            frame.pos = list(np.add(self.robot.cfg.base_pos, [0.0, self.robot.spacing * i, 0.0]))
         self.xml = arena.to_xml_string()
-        prefix = self.robot.prefix
         try:
             spec = mujoco.MjSpec.from_string(self.xml)
-            for body in spec.bodies:
-                if body.name.startswith(prefix):
-                    body.gravcomp = 1.0  # the servos hold posture instead of fighting gravity
+            if self.robot.gravity_compensation:
+                for body in spec.bodies:
+                    if body.name.startswith(tuple(self.prefixes)):
+                        body.gravcomp = 1.0
             for part in [self.task, *self.devices]:
                 if hasattr(part, "build_spec"):  # for what dm_control's MJCF schema cannot say
-                    part.build_spec(spec, lambda name: prefix + name)
+                    part.build_spec(spec, lambda name: self.prefix + name)
             model = spec.compile()
             self.xml = spec.to_xml()  # the whole world as compiled, gravity compensation and all
         except ValueError as err:
             raise FarsaError(f"MuJoCo could not compile the world: {str(err).splitlines()[0]}") from None
         self.qpos0 = model.qpos0.copy()
-        for joint in self.driven_joints:
-            self.qpos0[model.joint(prefix + joint).qposadr[0]] = np.radians(self.posture.get(joint, 0.0))
+        for prefix in self.prefixes:
+            for joint in self.driven_joints:
+                self.qpos0[model.joint(prefix + joint).qposadr[0]] = np.radians(self.posture.get(joint, 0.0))
         return model
 
     def qualified(self, name: str) -> str:
         """A model element's full name: the robot's prefix if the robot has it."""
-        prefixed = self.robot.prefix + name
+        prefixed = self.prefix + name
         for kind in (mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR,
                      mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_CAMERA, mujoco.mjtObj.mjOBJ_SENSOR, mujoco.mjtObj.mjOBJ_GEOM):
             if mujoco.mj_name2id(self.model, kind, prefixed) >= 0:
                 return prefixed
         return name
+
+    def qualified_all(self, name: str) -> list[str]:
+        """The element's full name in every robot of the world, robot by robot."""
+        return [prefix + name for prefix in self.prefixes]
 
     @staticmethod
     def _slices(devices) -> list[slice]:
@@ -216,15 +235,16 @@ class Experiment:
         nsim = individuals * count
         engine = self.engine
         engine.start(self.model, nsim, self.fields)
-        if self._inputs is None or len(self._inputs) != nsim:
-            self._inputs = np.zeros((nsim, self.network.n_in))
+        rows = nsim * self.robot_count  # one network per robot; a world's robots are consecutive rows
+        if self._inputs is None or len(self._inputs) != rows:
+            self._inputs = np.zeros((rows, self.network.n_in))
         engine.reset(self.qpos0)
         self.task.reset(engine, trials, individuals)
         engine.forward()
         for device in self.devices:
             device.reset(engine)
         if controller is None:
-            self.network.load(params, count)
+            self.network.load(params, count * self.robot_count)  # every robot of a world: its individual's clone
         inputs = self._inputs
         settling = Settling(self, engine)
         active = None  # the simulations still running; None: all
@@ -276,7 +296,7 @@ class Experiment:
         }
 
     def _robot_joint_names(self) -> list[str]:
-        return [j.name for j in self.robot.build().find_all("joint")]
+        return [j.name for j in self.robot.build().find_all("joint") if j.tag != "freejoint" and j.type != "free"]
 
     def evolve(self, run_dir=None, **kwargs):
         from .evolution import evolve

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from farsa.component import Component, ComponentConfig
+from farsa.component import ComponentConfig, Robot
 from farsa.registry import register
 
 from . import constants, hand, model_builder
@@ -43,9 +43,9 @@ def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:
 
 
 @register("robot", "icub")
-class Icub(Component):
+class Icub(Robot):
     Config = IcubConfig
-    prefix = "icub/"
+    gravity_compensation = True  # the servos hold posture instead of fighting gravity
 
     def build(self) -> mjcf.RootElement:
         """A fresh MJCF tree of the derived model (the XML itself is cached)."""
@@ -54,6 +54,9 @@ class Icub(Component):
             hand.add_right_hand(robot)
         if self.cfg.eye_camera:
             add_eye_camera(robot, model_builder.cached_xml(self.cfg.urdf_model))
+        for geom in robot.find_all("geom"):
+            # the links touch the world, not each other (see README.md)
+            geom.contype, geom.conaffinity = 2, 1
         return robot
 
     def describe(self) -> dict:
