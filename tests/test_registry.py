@@ -13,21 +13,29 @@ from farsa.errors import UnknownComponentError
 
 
 def test_unknown_component_lists_the_available_ones():
-    with pytest.raises(UnknownComponentError, match="unknown sensor 'sonr'.*available: image_offset, joint_position"):
+    with pytest.raises(UnknownComponentError, match="unknown sensor 'sonr'.*available: .*image_offset, infrared, joint_position"):
         registry.lookup("sensor", "sonr")
 
 
+WHEELED = ["task.trials=3", "task.duration_s=0.8"]
 SHIPPED = {
-    "reach-steady": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=steady"],
-    "reach-unsteady": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=unsteady"],
-    "reach-dynamic": ["+task=reach", "task.trials=3", "task.duration_s=0.4", "engine=dynamic"],
-    "reach_grasp": ["+task=reach_grasp", "task.curriculum.trials=[3,6,9,12,15,18,21]", "task.trial_steps=8", "task.hold_steps=2"],
+    "reach-steady": ["+robot=icub", "+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=steady"],
+    "reach-unsteady": ["+robot=icub", "+task=reach", "task.trials=3", "task.duration_s=0.4", "task.encoding=unsteady"],
+    "reach-dynamic": ["+robot=icub", "+task=reach", "task.trials=3", "task.duration_s=0.4", "engine=dynamic"],
+    "reach_grasp": ["+robot=icub", "+task=reach_grasp", "task.curriculum.trials=[3,6,9,12,15,18,21]", "task.trial_steps=8",
+                    "task.hold_steps=2"],
+    "discrimination": ["+robot=khepera", "+task=discrimination", *WHEELED],
+    "discrimination-dynamic": ["+robot=khepera", "+task=discrimination", *WHEELED, "engine=dynamic"],
+    "obstacle_avoidance": ["+robot=epuck", "+task=obstacle_avoidance", *WHEELED],
+    "obstacle_avoidance-dynamic": ["+robot=epuck", "+task=obstacle_avoidance", *WHEELED, "engine=dynamic"],
+    "aggregation": ["+robot=marxbot", "+task=aggregation", *WHEELED],
+    "aggregation-dynamic": ["+robot=marxbot", "+task=aggregation", *WHEELED, "engine=dynamic"],
 }
 
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_every_device_of_every_task_runs_without_nan(name):
-    experiment = farsa.compile(farsa.compose(["+robot=icub"] + SHIPPED[name]))
+    experiment = farsa.compile(farsa.compose(SHIPPED[name]))
     seen = []
 
     def random_motors(step, inputs):
@@ -38,20 +46,27 @@ def test_every_device_of_every_task_runs_without_nan(name):
                                                 controller=random_motors)
     assert per_trial.shape == (1, 3) and np.all(np.isfinite(per_trial))
     inputs = np.array(seen)
-    assert inputs.shape == (experiment.task.trial_steps, 3, experiment.network.n_in)
+    # one network row per robot in each world
+    assert inputs.shape == (experiment.task.trial_steps, 3 * experiment.robot_count, experiment.network.n_in)
     assert np.all((inputs >= 0) & (inputs <= 1))
     fitness, per_trial, _ = experiment.evaluate(np.zeros((2, experiment.num_parameters)),
                                                 experiment.task.training_trials(np.random.default_rng(0)))
     assert fitness.shape == (2,) and np.all(np.isfinite(fitness))
 
 
+def _device_entries(cfg, kind):
+    task = cfg.task
+    if "encodings" in task:
+        return [e for encoding in task.encodings.values() for e in encoding[f"{kind}s"]]
+    return list(task[f"{kind}s"])
+
+
 def test_every_registered_sensor_and_actuator_is_used_by_a_shipped_config():
-    reach, grasp = farsa.compose(["+robot=icub", "+task=reach"]), farsa.compose(["+robot=icub", "+task=reach_grasp"])
-    lists = {kind: [e for encoding in reach.task.encodings.values() for e in encoding[f"{kind}s"]] + list(grasp.task[f"{kind}s"])
-             for kind in ("sensor", "actuator")}
-    used = {kind: {entry.name for entry in entries} for kind, entries in lists.items()}
-    assert used["sensor"] == set(registry.available("sensor"))
-    assert used["actuator"] == set(registry.available("actuator"))
+    configs = [farsa.compose(SHIPPED[name][:2]) for name in ("reach-steady", "reach_grasp", "discrimination",
+                                                              "obstacle_avoidance", "aggregation")]
+    used = {kind: {entry.name for cfg in configs for entry in _device_entries(cfg, kind)} for kind in ("sensor", "actuator")}
+    unused = {kind: set(registry.available(kind)) - used[kind] for kind in used}
+    assert unused == {"sensor": set(), "actuator": set()}
 
 
 def _plugin(tmp_path, body):

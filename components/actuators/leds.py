@@ -1,0 +1,30 @@
+"""RGB LEDs around the robot: colour signalling that the other robots' cameras see."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+from farsa.errors import FarsaError
+from farsa.registry import register
+
+from ._emitter import Emitter, EmitterConfig
+
+COLOURS = ("red", "green", "blue")  # what the linear camera sees
+
+
+@dataclasses.dataclass
+class LedsConfig(EmitterConfig):
+    name: str = "leds"
+    channels: List[str] = dataclasses.field(default_factory=lambda: ["red", "green", "blue"])
+
+
+@register("actuator", "leds")
+class Leds(Emitter):
+    Config = LedsConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        wrong = [c for c in cfg.channels if c not in COLOURS]
+        if wrong or not cfg.channels:
+            raise FarsaError(f"actuator leds: channels must be some of {', '.join(COLOURS)}, got {list(cfg.channels)}")

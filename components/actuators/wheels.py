@@ -1,0 +1,69 @@
+"""Differential drive: two motor neurons set the wheels' speeds, (o - 0.5) * 2 * max_speed.
+
+Each wheel hinge gets a MuJoCo velocity actuator whose torque, kv (target - speed), is
+capped at what the robot's motors give (`torque`, N·m); kv is chosen so the wheel
+reaches its target in about `time_constant` seconds with the robot on it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.component import Actuator, DeviceConfig
+from farsa.errors import FarsaError, require
+from farsa.registry import register
+
+
+@dataclasses.dataclass
+class WheelsConfig(DeviceConfig):
+    name: str = "wheels"
+    joints: List[str] = dataclasses.field(default_factory=lambda: ["left_wheel", "right_wheel"])
+    max_speed: float = 0.1  # m/s at the wheel rim
+    time_constant: float = 0.02  # s
+    torque: float = 0.05  # N·m per wheel, at most
+
+
+def wheel_radius(experiment, device) -> float:
+    body = getattr(experiment.robot, "body", None)
+    if body is None or not hasattr(body, "wheel_radius"):
+        raise FarsaError(f"{device} needs a wheeled robot; robot '{experiment.robot.name}' has no wheels")
+    return body.wheel_radius
+
+
+@register("actuator", "wheels")
+class Wheels(Actuator):
+    Config = WheelsConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        require(cfg.max_speed > 0, "wheels.max_speed", "positive", cfg.max_speed)
+        require(cfg.time_constant > 0, "wheels.time_constant", "positive", cfg.time_constant)
+        self.size, self.labels = len(cfg.joints), list(cfg.joints)
+
+    def required_joints(self) -> list[str]:
+        return list(self.cfg.joints)
+
+    def build(self, world) -> None:
+        # the inertia a wheel drives: its share of the robot's mass at the wheel's rim
+        mass = sum(g.mass or 0.0 for g in world.robot.find_all("geom"))
+        radius = world.robot.find("geom", self.cfg.joints[0]).size[0]
+        kv = mass / len(self.cfg.joints) * radius ** 2 / self.cfg.time_constant
+        for joint in self.cfg.joints:
+            world.robot.actuator.add("velocity", name=f"{self.name}_{joint}", joint=joint, kv=kv,
+                                     forcelimited=True, forcerange=[-self.cfg.torque, self.cfg.torque])
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.robots = experiment.robot_count
+        self.ctrl_ids = np.array([[model.actuator(f"{p}{self.name}_{j}").id for j in self.cfg.joints] for p in experiment.prefixes])
+        self.max_omega = self.cfg.max_speed / wheel_radius(experiment, self.name)
+
+    def write(self, sim, command) -> None:
+        omega = (2.0 * command - 1.0) * self.max_omega
+        sim.ctrl[:, self.ctrl_ids] = omega.reshape(-1, self.robots, self.size)
+
+    def describe(self) -> dict:
+        return super().describe() | {"max_speed_m_s": self.cfg.max_speed, "max_wheel_speed_rad_s": round(float(self.max_omega), 4)}

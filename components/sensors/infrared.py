@@ -1,0 +1,92 @@
+"""IR proximity: reflected light from the nearest surface, through a realistic response curve.
+
+Each IR site casts `rays` MuJoCo rangefinders spread over `aperture` (the emitter's cone);
+the sensor takes the nearest hit d (metres from the sensor). Reflected intensity falls
+as the square of the distance, so the reading is
+
+    a(d) = (g(d) - g(range)) / (g(saturation) - g(range)),  g(d) = 1 / (d + offset)^2,
+
+clipped to [0, 1]: 1 (saturated) closer than `saturation`, 0 beyond `range`. The curve
+has the shape of the Khepera's and e-puck's measured responses (steep near, long tail).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.errors import require
+from farsa.registry import register
+
+from ._planar import PlanarSensor, PlanarSensorConfig
+
+
+@dataclasses.dataclass
+class InfraredConfig(PlanarSensorConfig):
+    name: str = "infrared"
+    sites: List[str] = dataclasses.field(default_factory=list)  # IR sites of the robot (ir0, ir1, ...)
+    range: float = 0.05  # m: no response beyond
+    saturation: float = 0.005  # m: full response closer than this
+    offset: float = 0.005  # m: softens the inverse square near the sensor
+    rays: int = 3
+    aperture: float = 40.0  # degrees, the cone the rays span
+
+
+def response(distance: np.ndarray, cfg) -> np.ndarray:
+    """The IR reading for distances (m; negative: nothing hit)."""
+    g = lambda d: 1.0 / (d + cfg.offset) ** 2  # noqa: E731
+    a = (g(np.maximum(distance, 0.0)) - g(cfg.range)) / (g(cfg.saturation) - g(cfg.range))
+    return np.where((distance < 0) | (distance >= cfg.range), 0.0, np.clip(a, 0.0, 1.0))
+
+
+def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
+    """`rays` horizontal unit vectors spread over the aperture about axis (a site's z)."""
+    heading = np.arctan2(axis[1], axis[0])
+    spread = np.radians(aperture_deg) * (np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1))
+    return [np.array([np.cos(heading + s), np.sin(heading + s), 0.0]) for s in spread]
+
+
+@register("sensor", "infrared")
+class Infrared(PlanarSensor):
+    Config = InfraredConfig
+    fields = ("sensordata",)
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        require(cfg.range > cfg.saturation >= 0, f"sensor {self.name}: range", "above saturation (>= 0)", cfg.range)
+        require(cfg.rays >= 1, f"sensor {self.name}: rays", "at least 1", cfg.rays)
+        self.size, self.labels = len(cfg.sites), list(cfg.sites)
+
+    def required_sites(self) -> list[str]:
+        return list(self.cfg.sites)
+
+    def _ray_name(self, site: str, ray: int) -> str:
+        return f"{self.name}_{site}_{ray}"
+
+    def build(self, world) -> None:
+        for site_name in self.cfg.sites:
+            site = world.robot.find("site", site_name)
+            if site is None:
+                return  # the compiler names the missing site
+            for ray, direction in enumerate(ray_directions(site.zaxis, self.cfg.rays, self.cfg.aperture)):
+                name = self._ray_name(site_name, ray)
+                site.parent.add("site", name=name, pos=site.pos, zaxis=direction.round(6).tolist(), size=[0.001],
+                                group=4)
+                world.robot.sensor.add("rangefinder", name=name, site=name)
+
+    def bind(self, experiment) -> None:
+        super().bind(experiment)
+        model = experiment.model
+        # (N, sites, rays) addresses in sensordata
+        self.adr = np.array([[[model.sensor(p + self._ray_name(s, r)).adr[0] for r in range(self.cfg.rays)]
+                              for s in self.cfg.sites] for p in experiment.prefixes])
+
+    def measure(self, sim, out) -> None:
+        distance = sim.field("sensordata")[:, self.adr]  # (nsim, N, sites, rays)
+        distance = np.where(distance < 0, np.inf, distance).min(axis=-1)
+        out[:] = response(np.where(np.isinf(distance), -1.0, distance), self.cfg)
+
+    def describe(self) -> dict:
+        return super().describe() | {"range_m": self.cfg.range, "saturation_m": self.cfg.saturation, "rays": self.cfg.rays}

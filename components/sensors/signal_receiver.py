@@ -1,0 +1,56 @@
+"""Signals from the other robots: per sector around the robot, the strongest one received
+(the emitters' first channel).
+
+A signal fades linearly to 0 at `range`; sector 0 is centred ahead, the others follow
+counter-clockwise. The signals are what the other robots' `signal` actuators emit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from farsa.errors import FarsaError, require
+from farsa.registry import register
+
+from ..actuators._emitter import find_emitter
+from ..actuators.signal import Signal
+from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
+
+
+@dataclasses.dataclass
+class SignalReceiverConfig(PlanarSensorConfig):
+    name: str = "signal_receiver"
+    sectors: int = 4
+    range: float = 1.0  # m
+
+
+@register("sensor", "signal_receiver")
+class SignalReceiver(PlanarSensor):
+    Config = SignalReceiverConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        require(cfg.sectors >= 1, f"sensor {self.name}: sectors", "at least 1", cfg.sectors)
+        require(cfg.range > 0, f"sensor {self.name}: range", "positive", cfg.range)
+        self.width = 2 * np.pi / cfg.sectors
+        self.size, self.labels = cfg.sectors, [f"sector{k}" for k in range(cfg.sectors)]
+
+    def bind(self, experiment) -> None:
+        super().bind(experiment)
+        self.emitter = find_emitter(experiment, Signal)
+        if self.emitter is None:
+            raise FarsaError(f"sensor {self.name} hears the 'signal' actuator; add one to the task's actuators")
+
+    def measure(self, sim, out) -> None:
+        x, y, yaw = poses(sim.qpos, self.root_adr)
+        dx, dy = x[:, None, :] - x[:, :, None], y[:, None, :] - y[:, :, None]  # (nsim, N listener, N emitter)
+        strength = np.clip(1.0 - np.hypot(dx, dy) / self.cfg.range, 0.0, 1.0)
+        strength[:, np.arange(self.robots), np.arange(self.robots)] = 0.0
+        sector = (np.floor(wrap(np.arctan2(dy, dx) - yaw[..., None] + self.width / 2) % (2 * np.pi) / self.width)
+                  .astype(int) % self.cfg.sectors)
+        received = strength * self.emitter.state[:, None, :, 0]  # the first channel
+        out[:] = 0.0
+        for k in range(self.cfg.sectors):
+            out[..., k] = np.where(sector == k, received, 0.0).max(axis=2)

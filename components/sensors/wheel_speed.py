@@ -1,0 +1,41 @@
+"""Wheel speeds (encoders): each wheel's rim speed, -max_speed..max_speed mapped to [0, 1]."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.registry import register
+
+from ..actuators.wheels import wheel_radius
+from ._planar import PlanarSensor, PlanarSensorConfig
+
+
+@dataclasses.dataclass
+class WheelSpeedConfig(PlanarSensorConfig):
+    name: str = "wheel_speed"
+    joints: List[str] = dataclasses.field(default_factory=lambda: ["left_wheel", "right_wheel"])
+    max_speed: float = 0.1  # m/s
+
+
+@register("sensor", "wheel_speed")
+class WheelSpeed(PlanarSensor):
+    Config = WheelSpeedConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size, self.labels = len(cfg.joints), list(cfg.joints)
+
+    def required_joints(self) -> list[str]:
+        return list(self.cfg.joints)
+
+    def bind(self, experiment) -> None:
+        super().bind(experiment)
+        model = experiment.model
+        self.dof = np.array([[model.joint(p + j).dofadr[0] for j in self.cfg.joints] for p in experiment.prefixes])
+        self.scale = wheel_radius(experiment, self.name) / self.cfg.max_speed
+
+    def measure(self, sim, out) -> None:
+        out[:] = np.clip(0.5 + 0.5 * sim.qvel[:, self.dof] * self.scale, 0.0, 1.0)

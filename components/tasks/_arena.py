@@ -1,0 +1,174 @@
+"""What the wheeled-robot tasks share: a walled square arena, robot placement and collisions.
+
+The arena is a floor (geom `floor`) inside four walls (geoms `wall*`); a task adds its
+props. Each trial starts every robot of the world at a random place and heading, clear of
+the walls, the props and each other; the start comes from the trial's random stream, so
+a run is reproducible. Collisions are tested from geometry, so they read the same on
+every engine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Dict, List
+
+import numpy as np
+
+from farsa.component import Component, ComponentConfig
+from farsa.errors import FarsaError, require
+
+from ..sensors._planar import free_joint_adr, poses
+
+
+@dataclasses.dataclass
+class ArenaTaskConfig(ComponentConfig):
+    control_hz: float = 10.0
+    duration_s: float = 30.0
+    trials: int = 8
+    post_evaluation_trials: int = 20
+    robots: int = 1  # robots per world, each with the same network (clones of one genome)
+    arena_side: float = 0.6  # m, inside the walls
+    wall_height: float = 0.05
+    wall_thickness: float = 0.01
+    collision_margin: float = 0.002  # m: closer than this to a wall or prop counts as a collision
+    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    sensors: List[Any] = dataclasses.field(default_factory=list)
+    actuators: List[Any] = dataclasses.field(default_factory=list)
+
+
+class ArenaTask(Component):
+    """A task in a walled square arena; subclasses add props, `step` and `score`."""
+
+    worst_trial_fitness = 0.0
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        for key in ("control_hz", "duration_s", "trials", "post_evaluation_trials", "arena_side"):
+            require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
+        require(cfg.robots >= 1, "task.robots", "1 or more", cfg.robots)
+        self.trial_steps = int(round(cfg.duration_s * cfg.control_hz))
+
+    # -- what the compiler asks -------------------------------------------------------
+    def devices(self):
+        return list(self.cfg.sensors), list(self.cfg.actuators)
+
+    def required_joints(self) -> list[str]:
+        return []
+
+    def required_sites(self) -> list[str]:
+        return []
+
+    def build(self, world) -> None:
+        c = self.cfg
+        half, t = c.arena_side / 2, c.wall_thickness
+        body = world.arena.worldbody
+        body.add("geom", name="floor", type="plane", size=[half + t, half + t, 0.1], rgba=[0.9, 0.9, 0.9, 1])
+        for i, (x, y, sx, sy) in enumerate([(half + t / 2, 0, t / 2, half + t), (-half - t / 2, 0, t / 2, half + t),
+                                            (0, half + t / 2, half + t, t / 2), (0, -half - t / 2, half + t, t / 2)]):
+            body.add("geom", name=f"wall{i}", type="box", size=[sx, sy, c.wall_height / 2], pos=[x, y, c.wall_height / 2],
+                     rgba=[0.5, 0.5, 0.5, 1])
+        for name, radius, rgba in self.patch_geoms():  # drawn on the floor: seen by ground sensors, touched by nothing
+            body.add("geom", name=name, type="cylinder", size=[radius, 0.0005], pos=[0, 0, 0.0005], rgba=rgba,
+                     contype=0, conaffinity=0)
+        for name, radius, rgba in self.prop_geoms():
+            prop = body.add("body", name=name, mocap=True, pos=[0, 0, 0])
+            prop.add("geom", name=name, type="cylinder", size=[radius, c.wall_height / 2], pos=[0, 0, c.wall_height / 2],
+                     rgba=rgba)
+
+    def prop_geoms(self) -> list[tuple[str, float, list]]:
+        """(name, radius, rgba) of the task's upright cylinders, each a mocap body placed per trial."""
+        return []
+
+    def patch_geoms(self) -> list[tuple[str, float, list]]:
+        """(name, radius, rgba) of discs drawn on the floor at the arena's centre (named patch*)."""
+        return []
+
+    def bind(self, experiment) -> None:
+        model = experiment.model
+        self.robots = experiment.robot_count
+        self.root_adr = free_joint_adr(experiment)
+        self.root_z = experiment.qpos0[self.root_adr + 2]
+        self.robot_radius = experiment.robot.body.radius
+        self.prop_mocap = np.array([model.body(n).mocapid[0] for n, _, _ in self.prop_geoms()], dtype=int)
+        self.prop_radius = np.array([r for _, r, _ in self.prop_geoms()])
+
+    # -- trials -------------------------------------------------------------------------
+    def place(self, rng: np.random.Generator, count: int, fixed=None) -> dict:
+        """count trials of random, non-overlapping starts: robots (count, N, 3: x, y, yaw), props (count, P, 2)."""
+        c = self.cfg
+        props = np.zeros((count, len(self.prop_radius), 2)) if fixed is None else np.broadcast_to(fixed, (count, *np.shape(fixed))).copy()
+        robots = np.zeros((count, self.robots, 3))
+        for trial in range(count):
+            placed = []  # (xy, radius) of what is already there
+            if fixed is None:
+                for p, radius in enumerate(self.prop_radius):
+                    props[trial, p] = self._free_spot(rng, radius, placed)
+                    placed.append((props[trial, p], radius))
+            else:
+                placed += [(props[trial, p], r) for p, r in enumerate(self.prop_radius)]
+            for r in range(self.robots):
+                xy = self._free_spot(rng, self.robot_radius, placed)
+                placed.append((xy, self.robot_radius))
+                robots[trial, r] = [*xy, rng.uniform(-np.pi, np.pi)]
+        return {"robots": robots, "props": props}
+
+    def _free_spot(self, rng, radius: float, placed) -> np.ndarray:
+        limit = self.cfg.arena_side / 2 - radius - 2 * self.cfg.collision_margin
+        for _ in range(1000):
+            xy = rng.uniform(-limit, limit, 2)
+            if all(np.linalg.norm(xy - other) > radius + r + 0.02 for other, r in placed):
+                return xy
+        raise FarsaError(f"task '{self.name}': no room for everything in a {self.cfg.arena_side} m arena; raise task.arena_side")
+
+    def training_trials(self, rng: np.random.Generator) -> dict:
+        return self.place(rng, self.cfg.trials)
+
+    def post_evaluation_trials(self) -> dict:
+        return self.place(np.random.default_rng(2014), self.cfg.post_evaluation_trials)
+
+    def reset(self, sim, trials: dict, individuals: int) -> None:
+        robots = np.tile(trials["robots"], (individuals, 1, 1))  # (nsim, N, 3)
+        adr = self.root_adr
+        sim.qpos[:, adr] = robots[..., 0]
+        sim.qpos[:, adr + 1] = robots[..., 1]
+        sim.qpos[:, adr + 2] = self.root_z
+        sim.qpos[:, adr + 3] = np.cos(robots[..., 2] / 2)
+        sim.qpos[:, adr + 4] = 0.0
+        sim.qpos[:, adr + 5] = 0.0
+        sim.qpos[:, adr + 6] = np.sin(robots[..., 2] / 2)
+        if len(self.prop_mocap):
+            props = np.tile(trials["props"], (individuals, 1, 1))
+            sim.mocap_pos[:, self.prop_mocap, :2] = props
+            sim.mocap_pos[:, self.prop_mocap, 2] = 0.0
+        self.alive = np.ones(len(robots), dtype=bool)
+
+    # -- geometry -------------------------------------------------------------------------
+    def clearances(self, sim) -> tuple[np.ndarray, np.ndarray]:
+        """Each robot's gap (m) to the nearest wall and to each prop: (nsim, N), (nsim, N, P)."""
+        x, y, _ = poses(sim.qpos, self.root_adr)
+        half = self.cfg.arena_side / 2
+        wall = half - np.maximum(np.abs(x), np.abs(y)) - self.robot_radius
+        if not len(self.prop_mocap):
+            return wall, np.full((*x.shape, 0), np.inf)
+        props = sim.mocap_pos[:, self.prop_mocap, :2]  # (nsim, P, 2)
+        gap = np.hypot(x[..., None] - props[:, None, :, 0], y[..., None] - props[:, None, :, 1]) \
+            - self.robot_radius - self.prop_radius
+        return wall, gap
+
+    def collided(self, sim) -> np.ndarray:
+        """(nsim,) any robot of the world touching a wall or a prop."""
+        wall, props = self.clearances(sim)
+        return (wall < self.cfg.collision_margin).any(axis=1) | (props < self.cfg.collision_margin).any(axis=(1, 2))
+
+    def curriculum_state(self) -> dict:
+        return {}
+
+    def restore_curriculum(self, state: dict) -> None:
+        pass
+
+    def end_generation(self, fitness, per_trial, details) -> None:
+        pass
+
+    def describe(self) -> dict:
+        return {"name": self.name, "robots": self.robots, "trial_steps": self.trial_steps, "control_hz": self.cfg.control_hz,
+                "arena_side_m": self.cfg.arena_side, "training_trials": self.cfg.trials}

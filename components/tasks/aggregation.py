@@ -1,0 +1,61 @@
+"""Collective aggregation: N robots, one genome, gather into a group.
+
+The world holds `robots` marXbots (clones of the evaluated genome) at random places. Each
+step scores 1 - (mean distance of the robots to their centroid) / (half the arena's
+diagonal); a trial's fitness is the mean over its last `scored_fraction` of steps, in
+[0, 1]. The robots can find each other with the camera (seeing the others' LEDs), the
+signal receiver (hearing their signals) and IR up close; a dark nest at the arena's
+centre, which the ground sensors see, is a place to meet.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from farsa.errors import require
+from farsa.registry import register
+
+from ..sensors._planar import poses
+from ._arena import ArenaTask, ArenaTaskConfig
+
+
+@dataclasses.dataclass
+class AggregationConfig(ArenaTaskConfig):
+    name: str = "aggregation"
+    robots: int = 4
+    scored_fraction: float = 0.25
+    nest_radius: float = 0.3  # m: a dark disc at the centre, a cue the ground sensors see; 0: none
+
+
+@register("task", "aggregation")
+class Aggregation(ArenaTask):
+    Config = AggregationConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        require(cfg.robots >= 2, "task.robots", "2 or more (aggregation is collective)", cfg.robots)
+        require(0 < cfg.scored_fraction <= 1, "task.scored_fraction", "in (0, 1]", cfg.scored_fraction)
+        self.first_scored = int(self.trial_steps * (1 - cfg.scored_fraction))
+
+    def patch_geoms(self):
+        return [("patch_nest", self.cfg.nest_radius, [0.1, 0.1, 0.1, 1])] if self.cfg.nest_radius > 0 else []
+
+    def reset(self, sim, trials, individuals) -> None:
+        super().reset(sim, trials, individuals)
+        self.total = np.zeros(len(self.alive))
+        self.spread = np.zeros(len(self.alive))
+
+    def step(self, sim, step: int) -> None:
+        x, y, _ = poses(sim.qpos, self.root_adr)
+        self.spread = np.hypot(x - x.mean(axis=1, keepdims=True), y - y.mean(axis=1, keepdims=True)).mean(axis=1)
+        if step >= self.first_scored:
+            self.total += 1.0 - self.spread / (self.cfg.arena_side / np.sqrt(2))
+
+    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+        fitness = self.total / (self.trial_steps - self.first_scored)
+        return fitness, {"final_spread_m": self.spread.copy()}
+
+    def report(self, details: dict) -> dict:
+        return {"trials": int(len(details["final_spread_m"])), "mean_final_spread_m": float(np.mean(details["final_spread_m"]))}

@@ -1,0 +1,70 @@
+"""Go fast, straight, and clear of obstacles (Floreano & Mondada 1994, on an e-puck).
+
+Each step scores Floreano & Mondada's
+
+    phi = V (1 - sqrt(dv)) (1 - i),
+
+with V the mean forward wheel speed (backward counts as 0), dv the wheels' speed
+difference, both as fractions of the wheels' top speed, and i the largest IR reading.
+Speeds are the measured wheel speeds, so they read the same on every engine. A trial's
+fitness is the mean of phi over its steps, in [0, 1]; the arena holds cylinders to
+avoid, placed at random each trial.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import List
+
+import numpy as np
+
+from farsa.errors import FarsaError
+from farsa.registry import register
+
+from ..actuators.wheels import Wheels
+from ..sensors.infrared import Infrared
+from ._arena import ArenaTask, ArenaTaskConfig
+
+
+@dataclasses.dataclass
+class ObstacleAvoidanceConfig(ArenaTaskConfig):
+    name: str = "obstacle_avoidance"
+    obstacles: int = 4
+    obstacle_radius: float = 0.04  # m
+    obstacle_rgba: List[float] = dataclasses.field(default_factory=lambda: [0.8, 0.3, 0.2, 1.0])
+
+
+@register("task", "obstacle_avoidance")
+class ObstacleAvoidance(ArenaTask):
+    Config = ObstacleAvoidanceConfig
+
+    def prop_geoms(self):
+        return [(f"obstacle{i}", self.cfg.obstacle_radius, list(self.cfg.obstacle_rgba)) for i in range(self.cfg.obstacles)]
+
+    def bind(self, experiment) -> None:
+        super().bind(experiment)
+        wheels = [a for a in experiment.actuators if isinstance(a, Wheels)]
+        self.ir = [s for s in experiment.sensors if isinstance(s, Infrared)]
+        if not wheels or not self.ir:
+            raise FarsaError(f"task '{self.name}' scores wheel speeds and IR readings: it needs a wheels actuator and an infrared sensor")
+        self.wheels = wheels[0]
+        model = experiment.model
+        self.wheel_dof = np.array([[model.joint(p + j).dofadr[0] for j in self.wheels.cfg.joints] for p in experiment.prefixes])
+
+    def reset(self, sim, trials, individuals) -> None:
+        super().reset(sim, trials, individuals)
+        self.total = np.zeros(len(self.alive))
+
+    def step(self, sim, step: int) -> None:
+        speed = np.clip(sim.qvel[:, self.wheel_dof] / self.wheels.max_omega, -1.0, 1.0)  # (nsim, N, 2)
+        forward = np.clip(speed.mean(axis=-1), 0.0, 1.0)
+        turn = np.abs(speed[..., 0] - speed[..., 1]) / 2.0
+        ir = np.max([s.last.reshape(len(sim.qpos), self.robots, -1).max(axis=-1) for s in self.ir], axis=0)
+        self.total += (forward * (1.0 - np.sqrt(turn)) * (1.0 - ir)).mean(axis=1)
+
+    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+        fitness = self.total / self.trial_steps
+        return fitness, {"phi": fitness.copy(), "collided": self.collided(sim)}
+
+    def report(self, details: dict) -> dict:
+        return {"trials": int(len(details["phi"])), "mean_phi": float(np.mean(details["phi"]))}

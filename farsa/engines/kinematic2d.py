@@ -1,0 +1,386 @@
+"""A 2-D kinematic engine for differential-drive robots on a flat floor (FARSA's kinematic mode).
+
+No dynamics: each robot moves exactly as its wheels' commanded speeds say (the arc of a
+differential drive, integrated exactly over each `timestep`), and a robot that overlaps
+a wall, a prop or another robot is pushed back out along the contact normal (circle-box
+and circle-circle collisions). What the sensors read follows from the same geometry:
+sites move rigidly with their robot, and MuJoCo rangefinder sensors become ray casts
+against the walls (upright boxes), the upright cylinders (static or mocap) and the other
+robots' bodies, each within its height, so an IR sensor reads the same on both engines.
+
+It runs models the wheeled robots' compiler output: robots on free joints whose only
+other joints are wheels driven by velocity actuators; refused models get a one-line
+reason at compile time. All B simulations advance in one numba kernel, parallel over
+simulations.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numba
+import numpy as np
+
+from ..component import Component, ComponentConfig
+from ..errors import FarsaError, require
+from ..registry import register
+from . import running
+
+
+@dataclasses.dataclass
+class Kinematic2dEngineConfig(ComponentConfig):
+    name: str = "kinematic2d"
+    timestep: float = 0.02  # s; must divide the task's control period
+    threads: int = 0  # 0: every core
+
+
+def _yaw(mat: np.ndarray) -> float:
+    return float(np.arctan2(mat[3], mat[0]))
+
+
+@register("engine", "kinematic2d")
+class Kinematic2dEngine(Component):
+    Config = Kinematic2dEngineConfig
+
+    def configure(self, arena, control_dt: float) -> None:
+        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
+        substeps = control_dt / self.cfg.timestep
+        if self.cfg.timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
+            raise FarsaError(f"engine.timestep={self.cfg.timestep} must divide the control period {control_dt} s; "
+                             f"try {control_dt / max(1, round(substeps))}")
+        self.substeps = int(round(substeps))
+        self.control_dt = control_dt
+
+    @property
+    def threads(self) -> int:
+        return min(self.cfg.threads or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS)
+
+    # -- what the model must be -------------------------------------------------------------
+    def check(self, model: mujoco.MjModel, fields=()) -> None:
+        """Refuse, at compile time, a world this engine cannot run."""
+        self._layout(model, fields)
+
+    def _layout(self, model: mujoco.MjModel, fields=()) -> dict:
+        unknown = sorted(set(fields) - {"sensordata"})
+        if unknown:
+            raise FarsaError(f"engine=kinematic2d computes positions and rangefinders only, not {', '.join(unknown)}; use engine=dynamic")
+        other = [model.sensor(s).name for s in range(model.nsensor) if model.sensor_type[s] != mujoco.mjtSensor.mjSENS_RANGEFINDER]
+        if other:
+            raise FarsaError(f"engine=kinematic2d emulates rangefinder sensors only; {', '.join(other)} need engine=dynamic")
+        free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
+        if not len(free):
+            raise FarsaError("engine=kinematic2d moves mobile robots (a free joint each); this world has none: use engine=dynamic")
+        roots = model.jnt_bodyid[free]
+        root_of = np.full(model.nbody, -1)  # which robot each body belongs to
+        for r, body in enumerate(roots):
+            for b in range(model.nbody):
+                ancestor = b
+                while ancestor not in (0, body):
+                    ancestor = model.body_parentid[ancestor]
+                if ancestor == body:
+                    root_of[b] = r
+        wheel_joint = {}
+        for a in range(model.nu):
+            joint = model.actuator_trnid[a, 0]
+            velocity = (model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
+                        and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_AFFINE
+                        and model.actuator_biasprm[a, 1] == 0 and model.actuator_biasprm[a, 2] < 0)
+            if not velocity or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_HINGE or root_of[model.jnt_bodyid[joint]] < 0:
+                raise FarsaError(f"engine=kinematic2d drives wheels with velocity actuators only; "
+                                 f"actuator {model.actuator(a).name} needs engine=dynamic")
+            wheel_joint[int(joint)] = a
+        for j in range(model.njnt):
+            if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE and j not in wheel_joint:
+                raise FarsaError(f"engine=kinematic2d moves wheels only; joint {model.joint(j).name} needs engine=dynamic")
+        data = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, data)
+        robots = []
+        for r, body in enumerate(roots):
+            wheels = [j for j in wheel_joint if root_of[model.jnt_bodyid[j]] == r]
+            if len(wheels) != 2:
+                raise FarsaError(f"engine=kinematic2d needs two driven wheels per robot; body {model.body(body).name} has {len(wheels)}")
+            rot = data.xmat[body].reshape(3, 3)
+            side = [(rot.T @ (data.xpos[model.jnt_bodyid[j]] - data.xpos[body]))[1] for j in wheels]
+            left, right = (wheels[0], wheels[1]) if side[0] > side[1] else (wheels[1], wheels[0])
+            radius = [model.geom_size[g, 0] for g in range(model.ngeom) if model.geom_bodyid[g] == model.jnt_bodyid[left]
+                      and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CYLINDER]
+            body_geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CYLINDER]
+            if not radius or not body_geoms:
+                raise FarsaError(f"engine=kinematic2d needs cylinder wheels and a cylinder body on robot {model.body(body).name}")
+            chassis = max(body_geoms, key=lambda g: model.geom_size[g, 0])
+            z = data.geom_xpos[chassis, 2]
+            robots.append(dict(qpos=model.jnt_qposadr[free[r]], dof=model.jnt_dofadr[free[r]], body=body,
+                               left=(wheel_joint[left], model.jnt_qposadr[left], model.jnt_dofadr[left]),
+                               right=(wheel_joint[right], model.jnt_qposadr[right], model.jnt_dofadr[right]),
+                               wheel_radius=radius[0], wheel_base=abs(side[0] - side[1]),
+                               radius=model.geom_size[chassis, 0], z=(z - model.geom_size[chassis, 1], z + model.geom_size[chassis, 1])))
+        return dict(robots=robots, root_of=root_of, data=data)
+
+    # -- allocation -------------------------------------------------------------------------
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
+        numba.set_num_threads(self.threads)
+        if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
+            return
+        layout = self._layout(model, fields)
+        self.model, self.nsim = model, nsim
+        robots, data, root_of = layout["robots"], layout["data"], layout["root_of"]
+        self.qpos = np.tile(model.qpos0, (nsim, 1))
+        self.qvel = np.zeros((nsim, model.nv))
+        self.ctrl = np.zeros((nsim, model.nu))
+        mocap_bodies = np.flatnonzero(model.body_mocapid >= 0)
+        mocap_bodies = mocap_bodies[np.argsort(model.body_mocapid[mocap_bodies])]
+        self.mocap_pos = np.tile(model.body_pos[mocap_bodies], (nsim, 1, 1))
+        self.site_xpos = np.zeros((nsim, model.nsite, 3))
+        self.sensordata = np.zeros((nsim, model.nsensordata))
+        self.failed = np.zeros(nsim, dtype=bool)
+        self._all = np.ones(nsim, dtype=np.bool_)
+        # robots: qpos adr, dof adr, (ctrl, qpos, dof) of each wheel; wheel radius, base, body radius, z range
+        ints = np.array([[r["qpos"], r["dof"], *r["left"], *r["right"]] for r in robots], dtype=np.int64)
+        floats = np.array([[r["wheel_radius"], r["wheel_base"], r["radius"], *r["z"]] for r in robots])
+        # obstacles: upright boxes (x, y, yaw, half x, half y, z low, z high) and cylinders
+        # (x, y, radius, z low, z high, mocap id or -1), from the world's geoms
+        boxes, circles = [], []
+        for g in range(model.ngeom):
+            body, kind = model.geom_bodyid[g], model.geom_type[g]
+            visual = model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0
+            if root_of[body] >= 0 or kind == mujoco.mjtGeom.mjGEOM_PLANE or visual:
+                continue
+            mocap = model.body_mocapid[body]
+            if body != 0 and mocap < 0:
+                raise FarsaError(f"engine=kinematic2d takes static or mocap props only; geom {model.geom(g).name} moves freely")
+            pos, size = data.geom_xpos[g], model.geom_size[g]
+            if kind == mujoco.mjtGeom.mjGEOM_BOX and mocap < 0:
+                boxes.append([pos[0], pos[1], _yaw(data.geom_xmat[g]), size[0], size[1], pos[2] - size[2], pos[2] + size[2]])
+            elif kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+                offset = pos - (data.xpos[body] if mocap >= 0 else 0.0)
+                circles.append([offset[0], offset[1], size[0], pos[2] - size[1], pos[2] + size[1], mocap])
+            else:
+                raise FarsaError(f"engine=kinematic2d knows upright boxes and cylinders; geom {model.geom(g).name} needs engine=dynamic")
+        # sites: owning robot (or -1), position and z axis in the robot's frame (world's if none)
+        site_robot = root_of[model.site_bodyid].astype(np.int64)
+        site_local, site_axis = np.zeros((model.nsite, 3)), np.zeros((model.nsite, 3))
+        site_mocap = model.body_mocapid[model.site_bodyid].astype(np.int64)
+        for s in range(model.nsite):
+            axis = data.site_xmat[s].reshape(3, 3)[:, 2]
+            if site_robot[s] >= 0:
+                body = robots[site_robot[s]]["body"]
+                rot = data.xmat[body].reshape(3, 3)
+                site_local[s], site_axis[s] = rot.T @ (data.site_xpos[s] - data.xpos[body]), rot.T @ axis
+            elif site_mocap[s] >= 0:
+                site_local[s], site_axis[s] = data.site_xpos[s] - data.xpos[model.site_bodyid[s]], axis
+            else:
+                site_local[s], site_axis[s] = data.site_xpos[s], axis
+        rangefinders = np.flatnonzero(model.sensor_type == mujoco.mjtSensor.mjSENS_RANGEFINDER)
+        ray_site = model.sensor_objid[rangefinders].astype(np.int64)
+        ray_adr = model.sensor_adr[rangefinders].astype(np.int64)
+        self._robots = (ints, floats)
+        self._world = (np.array(boxes).reshape(-1, 7), np.array(circles).reshape(-1, 6))
+        self._sites = (site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr)
+        self.robot_count = len(robots)
+
+    def field(self, name: str) -> np.ndarray:
+        if name == "sensordata":
+            return self.sensordata
+        raise FarsaError(f"engine=kinematic2d has no {name}; use engine=dynamic")
+
+    def reset(self, qpos0: np.ndarray) -> None:
+        self.qpos[:] = qpos0
+        self.qvel[:] = 0
+        self.failed[:] = False
+
+    def _active(self, ids) -> np.ndarray:
+        if ids is None:
+            return self._all
+        active = np.zeros(self.nsim, dtype=np.bool_)
+        active[ids] = True
+        return active
+
+    def forward(self, ids=None) -> None:
+        _sense(self.qpos, self.mocap_pos, self.site_xpos, self.sensordata, self._active(ids), *self._robots, *self._world, *self._sites)
+
+    def step(self, ids=None) -> None:
+        """One control step of the simulations `ids` (None: all); the others stay as they are."""
+        ids = running(ids, self.failed)
+        active = self._active(ids)
+        _move(self.qpos, self.qvel, self.ctrl, self.mocap_pos, active, self.substeps, self.control_dt / self.substeps,
+              *self._robots, *self._world)
+        self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
+        self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
+        self.forward(ids)
+
+    def describe(self) -> dict:
+        return {"name": self.name, "timestep_s": self.cfg.timestep, "substeps_per_control_step": self.substeps,
+                "motion": "exact differential-drive arcs, circle-box and circle-circle push-out", "threads": self.threads}
+
+
+@numba.njit(cache=True)
+def _push_out_of_box(x, y, radius, box):  # pragma: no cover - compiled
+    """(x, y) moved out of the upright box if the circle overlaps it, and whether it did."""
+    c, s = np.cos(box[2]), np.sin(box[2])
+    dx, dy = x - box[0], y - box[1]
+    lx, ly = c * dx + s * dy, -s * dx + c * dy  # in the box's frame
+    qx, qy = min(max(lx, -box[3]), box[3]), min(max(ly, -box[4]), box[4])
+    ex, ey = lx - qx, ly - qy
+    d = np.sqrt(ex * ex + ey * ey)
+    if d >= radius:
+        return x, y, False
+    if d > 1e-12:
+        lx, ly = qx + ex / d * radius, qy + ey / d * radius
+    elif box[3] - abs(lx) < box[4] - abs(ly):  # centre inside: out through the nearer side
+        lx = np.sign(lx) * (box[3] + radius)
+    else:
+        ly = np.sign(ly) * (box[4] + radius)
+    return box[0] + c * lx - s * ly, box[1] + s * lx + c * ly, True
+
+
+@numba.njit(parallel=True, cache=True)
+def _move(qpos, qvel, ctrl, mocap_pos, active, substeps, dt, ints, floats, boxes, circles):  # pragma: no cover - compiled
+    nsim, nrobot = qpos.shape[0], ints.shape[0]
+    for b in numba.prange(nsim):
+        if not active[b]:
+            continue
+        for r in range(nrobot):
+            a = ints[r, 0]
+            yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
+            x0, y0, yaw0 = qpos[b, a], qpos[b, a + 1], yaw
+            wl, wr = ctrl[b, ints[r, 2]], ctrl[b, ints[r, 5]]
+            rad, base = floats[r, 0], floats[r, 1]
+            v, w = rad * (wl + wr) / 2.0, rad * (wr - wl) / base
+            x, y = x0, y0
+            for _ in range(substeps):
+                if abs(w) > 1e-9:
+                    x += v / w * (np.sin(yaw + w * dt) - np.sin(yaw))
+                    y -= v / w * (np.cos(yaw + w * dt) - np.cos(yaw))
+                else:
+                    x += v * dt * np.cos(yaw)
+                    y += v * dt * np.sin(yaw)
+                yaw += w * dt
+                for k in range(boxes.shape[0]):
+                    if boxes[k, 5] <= floats[r, 4] and boxes[k, 6] >= floats[r, 3]:
+                        x, y, _ = _push_out_of_box(x, y, floats[r, 2], boxes[k])
+                for k in range(circles.shape[0]):
+                    cx, cy = circles[k, 0], circles[k, 1]
+                    m = int(circles[k, 5])
+                    if m >= 0:
+                        cx += mocap_pos[b, m, 0]
+                        cy += mocap_pos[b, m, 1]
+                    ex, ey = x - cx, y - cy
+                    d, reach = np.sqrt(ex * ex + ey * ey), floats[r, 2] + circles[k, 2]
+                    if d < reach and d > 1e-12:
+                        x, y = cx + ex / d * reach, cy + ey / d * reach
+                for o in range(r):  # robots already moved this step: push this one out of them
+                    ao = ints[o, 0]
+                    ex, ey = x - qpos[b, ao], y - qpos[b, ao + 1]
+                    d, reach = np.sqrt(ex * ex + ey * ey), floats[r, 2] + floats[o, 2]
+                    if d < reach and d > 1e-12:
+                        x, y = qpos[b, ao] + ex / d * reach, qpos[b, ao + 1] + ey / d * reach
+            total = substeps * dt
+            qpos[b, a], qpos[b, a + 1] = x, y
+            qpos[b, a + 3], qpos[b, a + 4], qpos[b, a + 5], qpos[b, a + 6] = np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)
+            d = ints[r, 1]
+            qvel[b, d], qvel[b, d + 1], qvel[b, d + 2] = (x - x0) / total, (y - y0) / total, 0.0
+            qvel[b, d + 3], qvel[b, d + 4], qvel[b, d + 5] = 0.0, 0.0, (yaw - yaw0) / total
+            qpos[b, ints[r, 3]] += wl * total
+            qpos[b, ints[r, 6]] += wr * total
+            qvel[b, ints[r, 4]], qvel[b, ints[r, 7]] = wl, wr
+
+
+@numba.njit(cache=True)
+def _ray_circle(px, py, dx, dy, cx, cy, radius):  # pragma: no cover - compiled
+    """Distance along the unit ray to the circle, or -1."""
+    ox, oy = px - cx, py - cy
+    bb = ox * dx + oy * dy
+    cc = ox * ox + oy * oy - radius * radius
+    disc = bb * bb - cc
+    if disc < 0:
+        return -1.0
+    root = np.sqrt(disc)
+    t = -bb - root
+    if t < 0:
+        t = -bb + root
+    return t if t >= 0 else -1.0
+
+
+@numba.njit(cache=True)
+def _ray_box(px, py, dx, dy, box):  # pragma: no cover - compiled
+    """Distance along the unit ray to the upright box's outline, or -1."""
+    c, s = np.cos(box[2]), np.sin(box[2])
+    ox, oy = px - box[0], py - box[1]
+    lx, ly = c * ox + s * oy, -s * ox + c * oy
+    ldx, ldy = c * dx + s * dy, -s * dx + c * dy
+    near, far = -1e30, 1e30
+    for origin, direction, half in ((lx, ldx, box[3]), (ly, ldy, box[4])):
+        if abs(direction) < 1e-12:
+            if abs(origin) > half:
+                return -1.0
+        else:
+            t1, t2 = (-half - origin) / direction, (half - origin) / direction
+            near, far = max(near, min(t1, t2)), min(far, max(t1, t2))
+    if near > far or far < 0:
+        return -1.0
+    return near if near >= 0 else far
+
+
+@numba.njit(parallel=True, cache=True)
+def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, circles,
+           site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr):  # pragma: no cover - compiled
+    nsim, nsite, nrobot = qpos.shape[0], site_robot.shape[0], ints.shape[0]
+    for b in numba.prange(nsim):
+        if not active[b]:
+            continue
+        for s in range(nsite):
+            r = site_robot[s]
+            if r >= 0:
+                a = ints[r, 0]
+                yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
+                c, si = np.cos(yaw), np.sin(yaw)
+                site_xpos[b, s, 0] = qpos[b, a] + c * site_local[s, 0] - si * site_local[s, 1]
+                site_xpos[b, s, 1] = qpos[b, a + 1] + si * site_local[s, 0] + c * site_local[s, 1]
+                site_xpos[b, s, 2] = qpos[b, a + 2] + site_local[s, 2]
+            elif site_mocap[s] >= 0:
+                for k in range(3):
+                    site_xpos[b, s, k] = mocap_pos[b, site_mocap[s], k] + site_local[s, k]
+            else:
+                for k in range(3):
+                    site_xpos[b, s, k] = site_local[s, k]
+        for i in range(ray_site.shape[0]):
+            s = ray_site[i]
+            r = site_robot[s]
+            px, py, pz = site_xpos[b, s, 0], site_xpos[b, s, 1], site_xpos[b, s, 2]
+            ax, ay, az = site_axis[s, 0], site_axis[s, 1], site_axis[s, 2]
+            if r >= 0:
+                a = ints[r, 0]
+                yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
+                ax, ay = np.cos(yaw) * ax - np.sin(yaw) * ay, np.sin(yaw) * ax + np.cos(yaw) * ay
+            if az < -0.9:  # looking down: the floor (z = 0)
+                sensordata[b, ray_adr[i]] = pz / -az
+                continue
+            norm = np.sqrt(ax * ax + ay * ay)
+            if norm < 1e-9:
+                sensordata[b, ray_adr[i]] = -1.0
+                continue
+            dx, dy = ax / norm, ay / norm
+            best = 1e30
+            for k in range(boxes.shape[0]):
+                if boxes[k, 5] <= pz <= boxes[k, 6]:
+                    t = _ray_box(px, py, dx, dy, boxes[k])
+                    if 0 <= t < best:
+                        best = t
+            for k in range(circles.shape[0]):
+                if circles[k, 3] <= pz <= circles[k, 4]:
+                    cx, cy = circles[k, 0], circles[k, 1]
+                    m = int(circles[k, 5])
+                    if m >= 0:
+                        cx += mocap_pos[b, m, 0]
+                        cy += mocap_pos[b, m, 1]
+                    t = _ray_circle(px, py, dx, dy, cx, cy, circles[k, 2])
+                    if 0 <= t < best:
+                        best = t
+            for o in range(nrobot):
+                if o != r and floats[o, 3] <= pz <= floats[o, 4]:
+                    ao = ints[o, 0]
+                    t = _ray_circle(px, py, dx, dy, qpos[b, ao], qpos[b, ao + 1], floats[o, 2])
+                    if 0 <= t < best:
+                        best = t
+            sensordata[b, ray_adr[i]] = best if best < 1e30 else -1.0

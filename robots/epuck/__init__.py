@@ -1,0 +1,1 @@
+"""The e-puck (EPFL / GCtronic), a differential-drive robot 75 mm across."""

@@ -1,0 +1,1 @@
+"""The marXbot (EPFL), a differential-drive robot 170 mm across with a rotating turret."""
