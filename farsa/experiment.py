@@ -220,12 +220,15 @@ class Experiment:
         return slices
 
     # -- evaluate -------------------------------------------------------------------
-    def evaluate(self, params: np.ndarray | None, trials: dict, controller=None) -> tuple[np.ndarray, np.ndarray, dict]:
+    def evaluate(self, params: np.ndarray | None, trials: dict, controller=None, observer=None) -> tuple[np.ndarray, np.ndarray, dict]:
         """Run P individuals on every trial at once.
 
         controller, if given, replaces the network: a callable from (step, sensor values
         (B, n_in)) to motor commands (B, n_out), for scripted behaviour on the same
         sensors and actuators; params is then ignored and P is 1.
+
+        observer, if given, is called as observer(step, engine, inputs, outputs) once
+        before the first step (step -1, outputs None) and after every step (farsa.replay).
 
         Returns the fitness per individual (P,), per trial (P, T), and the task's details
         (each (P, T)).
@@ -249,6 +252,8 @@ class Experiment:
         settling = Settling(self, engine)
         active = None  # the simulations still running; None: all
         self.steps_run = 0
+        if observer is not None:
+            observer(-1, engine, inputs, None)
         for step in range(self.task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
                 sensor.read(engine, inputs[:, sl])
@@ -258,6 +263,8 @@ class Experiment:
             engine.step(active)
             self.task.step(engine, step)
             self.steps_run += nsim if active is None else len(active)
+            if observer is not None:
+                observer(step, engine, inputs, outputs)
             active = settling.still_moving(engine)
             if active is not None and len(active) == 0:
                 break
