@@ -34,11 +34,11 @@ class InfraredConfig(PlanarSensorConfig):
     aperture: float = 40.0  # degrees, the cone the rays span
 
 
-def response(distance: np.ndarray, cfg) -> np.ndarray:
+def response(distance: np.ndarray, range_: float, saturation: float, offset: float) -> np.ndarray:
     """The IR reading for distances (m; negative: nothing hit)."""
-    g = lambda d: 1.0 / (d + cfg.offset) ** 2  # noqa: E731
-    a = (g(np.maximum(distance, 0.0)) - g(cfg.range)) / (g(cfg.saturation) - g(cfg.range))
-    return np.where((distance < 0) | (distance >= cfg.range), 0.0, np.clip(a, 0.0, 1.0))
+    g = lambda d: 1.0 / (d + offset) ** 2  # noqa: E731
+    a = (g(np.maximum(distance, 0.0)) - g(range_)) / (g(saturation) - g(range_))
+    return np.where((distance < 0) | (distance >= range_), 0.0, np.clip(a, 0.0, 1.0))
 
 
 def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
@@ -58,6 +58,7 @@ class Infrared(PlanarSensor):
         require(cfg.range > cfg.saturation >= 0, f"sensor {self.name}: range", "above saturation (>= 0)", cfg.range)
         require(cfg.rays >= 1, f"sensor {self.name}: rays", "at least 1", cfg.rays)
         self.size, self.labels = len(cfg.sites), list(cfg.sites)
+        self.curve = (float(cfg.range), float(cfg.saturation), float(cfg.offset))
 
     def required_sites(self) -> list[str]:
         return list(self.cfg.sites)
@@ -74,7 +75,9 @@ class Infrared(PlanarSensor):
                 name = self._ray_name(site_name, ray)
                 site.parent.add("site", name=name, pos=site.pos, zaxis=direction.round(6).tolist(), size=[0.001],
                                 group=4)
-                world.robot.sensor.add("rangefinder", name=name, site=name)
+                # hits beyond the range read as nothing anyway: MuJoCo clamps them to the cutoff,
+                # and the kinematic2d engine skips what lies beyond it
+                world.robot.sensor.add("rangefinder", name=name, site=name, cutoff=self.cfg.range)
 
     def bind(self, experiment) -> None:
         super().bind(experiment)
@@ -86,7 +89,7 @@ class Infrared(PlanarSensor):
     def measure(self, sim, out) -> None:
         distance = sim.field("sensordata")[:, self.adr]  # (nsim, N, sites, rays)
         distance = np.where(distance < 0, np.inf, distance).min(axis=-1)
-        out[:] = response(np.where(np.isinf(distance), -1.0, distance), self.cfg)
+        out[:] = response(np.where(np.isinf(distance), -1.0, distance), *self.curve)
 
     def describe(self) -> dict:
         return super().describe() | {"range_m": self.cfg.range, "saturation_m": self.cfg.saturation, "rays": self.cfg.rays}

@@ -31,6 +31,7 @@ class ArenaTaskConfig(ComponentConfig):
     wall_height: float = 0.05
     wall_thickness: float = 0.01
     collision_margin: float = 0.002  # m: closer than this to a wall or prop counts as a collision
+    start_clearance: float = 0.1  # m at least between bodies at a trial's start (none starts at its goal)
     posture: Dict[str, float] = dataclasses.field(default_factory=dict)
     sensors: List[Any] = dataclasses.field(default_factory=list)
     actuators: List[Any] = dataclasses.field(default_factory=list)
@@ -47,6 +48,7 @@ class ArenaTask(Component):
             require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
         require(cfg.robots >= 1, "task.robots", "1 or more", cfg.robots)
         self.trial_steps = int(round(cfg.duration_s * cfg.control_hz))
+        self.half_side, self.margin = float(cfg.arena_side) / 2, float(cfg.collision_margin)  # plain floats for the step loop
 
     # -- what the compiler asks -------------------------------------------------------
     def devices(self):
@@ -116,7 +118,7 @@ class ArenaTask(Component):
         limit = self.cfg.arena_side / 2 - radius - 2 * self.cfg.collision_margin
         for _ in range(1000):
             xy = rng.uniform(-limit, limit, 2)
-            if all(np.linalg.norm(xy - other) > radius + r + 0.02 for other, r in placed):
+            if all(np.linalg.norm(xy - other) > radius + r + self.cfg.start_clearance for other, r in placed):
                 return xy
         raise FarsaError(f"task '{self.name}': no room for everything in a {self.cfg.arena_side} m arena; raise task.arena_side")
 
@@ -145,9 +147,8 @@ class ArenaTask(Component):
     # -- geometry -------------------------------------------------------------------------
     def clearances(self, sim) -> tuple[np.ndarray, np.ndarray]:
         """Each robot's gap (m) to the nearest wall and to each prop: (nsim, N), (nsim, N, P)."""
-        x, y, _ = poses(sim.qpos, self.root_adr)
-        half = self.cfg.arena_side / 2
-        wall = half - np.maximum(np.abs(x), np.abs(y)) - self.robot_radius
+        x, y = sim.qpos[:, self.root_adr], sim.qpos[:, self.root_adr + 1]
+        wall = self.half_side - np.maximum(np.abs(x), np.abs(y)) - self.robot_radius
         if not len(self.prop_mocap):
             return wall, np.full((*x.shape, 0), np.inf)
         props = sim.mocap_pos[:, self.prop_mocap, :2]  # (nsim, P, 2)
@@ -155,10 +156,10 @@ class ArenaTask(Component):
             - self.robot_radius - self.prop_radius
         return wall, gap
 
-    def collided(self, sim) -> np.ndarray:
-        """(nsim,) any robot of the world touching a wall or a prop."""
-        wall, props = self.clearances(sim)
-        return (wall < self.cfg.collision_margin).any(axis=1) | (props < self.cfg.collision_margin).any(axis=(1, 2))
+    def collided(self, sim, clearances=None) -> np.ndarray:
+        """(nsim,) any robot of the world touching a wall or a prop (clearances: if already measured)."""
+        wall, props = clearances or self.clearances(sim)
+        return (wall < self.margin).any(axis=1) | (props < self.margin).any(axis=(1, 2))
 
     def curriculum_state(self) -> dict:
         return {}

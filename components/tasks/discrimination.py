@@ -25,12 +25,16 @@ class DiscriminationConfig(ArenaTaskConfig):
     name: str = "discrimination"
     cylinder_radius: float = 0.0125  # m
     cylinder_rgba: List[float] = dataclasses.field(default_factory=lambda: [0.9, 0.9, 0.2, 1.0])
-    near: float = 0.03  # m between the robot's body and the cylinder's
+    near: float = 0.05  # m between the robot's body and the cylinder's
 
 
 @register("task", "discrimination")
 class Discrimination(ArenaTask):
     Config = DiscriminationConfig
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.near = float(cfg.near)
 
     def prop_geoms(self):
         return [("cylinder", self.cfg.cylinder_radius, list(self.cfg.cylinder_rgba))]
@@ -40,9 +44,9 @@ class Discrimination(ArenaTask):
         self.near_steps = np.zeros(len(self.alive))
 
     def step(self, sim, step: int) -> None:
-        _, gap = self.clearances(sim)
-        self.alive &= ~self.collided(sim)
-        self.near_steps += self.alive & (gap[:, 0, 0] < self.cfg.near)
+        clearances = self.clearances(sim)
+        self.alive &= ~self.collided(sim, clearances)
+        self.near_steps += self.alive & (clearances[1][:, 0, 0] < self.near)
 
     def score(self, sim, trials) -> tuple[np.ndarray, dict]:
         fitness = self.near_steps / self.trial_steps

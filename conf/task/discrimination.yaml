@@ -11,7 +11,8 @@ trials: 8
 post_evaluation_trials: 20
 arena_side: 0.6
 cylinder_radius: 0.0125   # a 2.5 cm cylinder, about Nolfi's (1996)
-near: 0.03
+near: 0.05            # m between the bodies: the IR sensors' range
+start_clearance: 0.1  # every trial starts at least this far from the cylinder
 sensors:
   - {name: infrared, sites: [ir0, ir1, ir2, ir3, ir4, ir5, ir6, ir7], range: 0.05, saturation: 0.005,
      noise: {kind: uniform, amount: 0.05}}

@@ -138,7 +138,7 @@ class Kinematic2dEngine(Component):
         # robots: qpos adr, dof adr, (ctrl, qpos, dof) of each wheel; wheel radius, base, body radius, z range
         ints = np.array([[r["qpos"], r["dof"], *r["left"], *r["right"]] for r in robots], dtype=np.int64)
         floats = np.array([[r["wheel_radius"], r["wheel_base"], r["radius"], *r["z"]] for r in robots])
-        # obstacles: upright boxes (x, y, yaw, half x, half y, z low, z high) and cylinders
+        # obstacles: upright boxes (x, y, yaw, half x, half y, z low, z high, cos yaw, sin yaw, half diagonal) and cylinders
         # (x, y, radius, z low, z high, mocap id or -1), from the world's geoms
         boxes, circles = [], []
         for g in range(model.ngeom):
@@ -151,7 +151,9 @@ class Kinematic2dEngine(Component):
                 raise FarsaError(f"engine=kinematic2d takes static or mocap props only; geom {model.geom(g).name} moves freely")
             pos, size = data.geom_xpos[g], model.geom_size[g]
             if kind == mujoco.mjtGeom.mjGEOM_BOX and mocap < 0:
-                boxes.append([pos[0], pos[1], _yaw(data.geom_xmat[g]), size[0], size[1], pos[2] - size[2], pos[2] + size[2]])
+                yaw = _yaw(data.geom_xmat[g])
+                boxes.append([pos[0], pos[1], yaw, size[0], size[1], pos[2] - size[2], pos[2] + size[2], np.cos(yaw), np.sin(yaw),
+                              np.hypot(size[0], size[1])])
             elif kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
                 offset = pos - (data.xpos[body] if mocap >= 0 else 0.0)
                 circles.append([offset[0], offset[1], size[0], pos[2] - size[1], pos[2] + size[1], mocap])
@@ -174,9 +176,10 @@ class Kinematic2dEngine(Component):
         rangefinders = np.flatnonzero(model.sensor_type == mujoco.mjtSensor.mjSENS_RANGEFINDER)
         ray_site = model.sensor_objid[rangefinders].astype(np.int64)
         ray_adr = model.sensor_adr[rangefinders].astype(np.int64)
+        ray_cutoff = np.where(model.sensor_cutoff[rangefinders] > 0, model.sensor_cutoff[rangefinders], np.inf)
         self._robots = (ints, floats)
-        self._world = (np.array(boxes).reshape(-1, 7), np.array(circles).reshape(-1, 6))
-        self._sites = (site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr)
+        self._world = (np.array(boxes).reshape(-1, 10), np.array(circles).reshape(-1, 6))
+        self._sites = (site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff)
         self.robot_count = len(robots)
 
     def field(self, name: str) -> np.ndarray:
@@ -217,7 +220,7 @@ class Kinematic2dEngine(Component):
 @numba.njit(cache=True)
 def _push_out_of_box(x, y, radius, box):  # pragma: no cover - compiled
     """(x, y) moved out of the upright box if the circle overlaps it, and whether it did."""
-    c, s = np.cos(box[2]), np.sin(box[2])
+    c, s = box[7], box[8]
     dx, dy = x - box[0], y - box[1]
     lx, ly = c * dx + s * dy, -s * dx + c * dy  # in the box's frame
     qx, qy = min(max(lx, -box[3]), box[3]), min(max(ly, -box[4]), box[4])
@@ -237,25 +240,30 @@ def _push_out_of_box(x, y, radius, box):  # pragma: no cover - compiled
 @numba.njit(parallel=True, cache=True)
 def _move(qpos, qvel, ctrl, mocap_pos, active, substeps, dt, ints, floats, boxes, circles):  # pragma: no cover - compiled
     nsim, nrobot = qpos.shape[0], ints.shape[0]
+    total = substeps * dt
     for b in numba.prange(nsim):
         if not active[b]:
             continue
         for r in range(nrobot):
             a = ints[r, 0]
-            yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
-            x0, y0, yaw0 = qpos[b, a], qpos[b, a + 1], yaw
+            qw, qz = qpos[b, a + 3], qpos[b, a + 6]  # a flat robot: (cos(yaw/2), 0, 0, sin(yaw/2))
+            norm = qw * qw + qz * qz
+            c, s = (qw * qw - qz * qz) / norm, 2.0 * qw * qz / norm
+            x0, y0 = qpos[b, a], qpos[b, a + 1]
             wl, wr = ctrl[b, ints[r, 2]], ctrl[b, ints[r, 5]]
             rad, base = floats[r, 0], floats[r, 1]
             v, w = rad * (wl + wr) / 2.0, rad * (wr - wl) / base
+            cw, sw = np.cos(w * dt), np.sin(w * dt)  # each substep turns the heading by w dt
             x, y = x0, y0
             for _ in range(substeps):
-                if abs(w) > 1e-9:
-                    x += v / w * (np.sin(yaw + w * dt) - np.sin(yaw))
-                    y -= v / w * (np.cos(yaw + w * dt) - np.cos(yaw))
+                cn, sn = c * cw - s * sw, s * cw + c * sw
+                if abs(w) > 1e-9:  # the exact arc
+                    x += v / w * (sn - s)
+                    y -= v / w * (cn - c)
                 else:
-                    x += v * dt * np.cos(yaw)
-                    y += v * dt * np.sin(yaw)
-                yaw += w * dt
+                    x += v * dt * c
+                    y += v * dt * s
+                c, s = cn, sn
                 for k in range(boxes.shape[0]):
                     if boxes[k, 5] <= floats[r, 4] and boxes[k, 6] >= floats[r, 3]:
                         x, y, _ = _push_out_of_box(x, y, floats[r, 2], boxes[k])
@@ -275,12 +283,12 @@ def _move(qpos, qvel, ctrl, mocap_pos, active, substeps, dt, ints, floats, boxes
                     d, reach = np.sqrt(ex * ex + ey * ey), floats[r, 2] + floats[o, 2]
                     if d < reach and d > 1e-12:
                         x, y = qpos[b, ao] + ex / d * reach, qpos[b, ao + 1] + ey / d * reach
-            total = substeps * dt
+            ch, sh = np.cos(w * total / 2), np.sin(w * total / 2)
             qpos[b, a], qpos[b, a + 1] = x, y
-            qpos[b, a + 3], qpos[b, a + 4], qpos[b, a + 5], qpos[b, a + 6] = np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)
+            qpos[b, a + 3], qpos[b, a + 4], qpos[b, a + 5], qpos[b, a + 6] = qw * ch - qz * sh, 0.0, 0.0, qz * ch + qw * sh
             d = ints[r, 1]
             qvel[b, d], qvel[b, d + 1], qvel[b, d + 2] = (x - x0) / total, (y - y0) / total, 0.0
-            qvel[b, d + 3], qvel[b, d + 4], qvel[b, d + 5] = 0.0, 0.0, (yaw - yaw0) / total
+            qvel[b, d + 3], qvel[b, d + 4], qvel[b, d + 5] = 0.0, 0.0, w
             qpos[b, ints[r, 3]] += wl * total
             qpos[b, ints[r, 6]] += wr * total
             qvel[b, ints[r, 4]], qvel[b, ints[r, 7]] = wl, wr
@@ -304,19 +312,24 @@ def _ray_circle(px, py, dx, dy, cx, cy, radius):  # pragma: no cover - compiled
 
 @numba.njit(cache=True)
 def _ray_box(px, py, dx, dy, box):  # pragma: no cover - compiled
-    """Distance along the unit ray to the upright box's outline, or -1."""
-    c, s = np.cos(box[2]), np.sin(box[2])
+    """Distance along the unit ray to the upright box's outline, or -1 (box[7:9]: cos, sin of its yaw)."""
+    c, s = box[7], box[8]
     ox, oy = px - box[0], py - box[1]
     lx, ly = c * ox + s * oy, -s * ox + c * oy
     ldx, ldy = c * dx + s * dy, -s * dx + c * dy
     near, far = -1e30, 1e30
-    for origin, direction, half in ((lx, ldx, box[3]), (ly, ldy, box[4])):
-        if abs(direction) < 1e-12:
-            if abs(origin) > half:
-                return -1.0
-        else:
-            t1, t2 = (-half - origin) / direction, (half - origin) / direction
-            near, far = max(near, min(t1, t2)), min(far, max(t1, t2))
+    if abs(ldx) < 1e-12:
+        if abs(lx) > box[3]:
+            return -1.0
+    else:
+        t1, t2 = (-box[3] - lx) / ldx, (box[3] - lx) / ldx
+        near, far = max(near, min(t1, t2)), min(far, max(t1, t2))
+    if abs(ldy) < 1e-12:
+        if abs(ly) > box[4]:
+            return -1.0
+    else:
+        t1, t2 = (-box[4] - ly) / ldy, (box[4] - ly) / ldy
+        near, far = max(near, min(t1, t2)), min(far, max(t1, t2))
     if near > far or far < 0:
         return -1.0
     return near if near >= 0 else far
@@ -324,17 +337,23 @@ def _ray_box(px, py, dx, dy, box):  # pragma: no cover - compiled
 
 @numba.njit(parallel=True, cache=True)
 def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, circles,
-           site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr):  # pragma: no cover - compiled
+           site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff):  # pragma: no cover - compiled
     nsim, nsite, nrobot = qpos.shape[0], site_robot.shape[0], ints.shape[0]
+    heading = np.empty((nsim, nrobot, 2))  # one allocation per call, not per simulation
     for b in numba.prange(nsim):
         if not active[b]:
             continue
+        cos_yaw, sin_yaw = heading[b, :, 0], heading[b, :, 1]
+        for r in range(nrobot):  # qpos holds a flat robot's quaternion (cos(yaw/2), 0, 0, sin(yaw/2))
+            a = ints[r, 0]
+            w, z = qpos[b, a + 3], qpos[b, a + 6]
+            norm = w * w + z * z
+            cos_yaw[r], sin_yaw[r] = (w * w - z * z) / norm, 2.0 * w * z / norm
         for s in range(nsite):
             r = site_robot[s]
             if r >= 0:
                 a = ints[r, 0]
-                yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
-                c, si = np.cos(yaw), np.sin(yaw)
+                c, si = cos_yaw[r], sin_yaw[r]
                 site_xpos[b, s, 0] = qpos[b, a] + c * site_local[s, 0] - si * site_local[s, 1]
                 site_xpos[b, s, 1] = qpos[b, a + 1] + si * site_local[s, 0] + c * site_local[s, 1]
                 site_xpos[b, s, 2] = qpos[b, a + 2] + site_local[s, 2]
@@ -350,9 +369,7 @@ def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, 
             px, py, pz = site_xpos[b, s, 0], site_xpos[b, s, 1], site_xpos[b, s, 2]
             ax, ay, az = site_axis[s, 0], site_axis[s, 1], site_axis[s, 2]
             if r >= 0:
-                a = ints[r, 0]
-                yaw = 2.0 * np.arctan2(qpos[b, a + 6], qpos[b, a + 3])
-                ax, ay = np.cos(yaw) * ax - np.sin(yaw) * ay, np.sin(yaw) * ax + np.cos(yaw) * ay
+                ax, ay = cos_yaw[r] * ax - sin_yaw[r] * ay, sin_yaw[r] * ax + cos_yaw[r] * ay
             if az < -0.9:  # looking down: the floor (z = 0)
                 sensordata[b, ray_adr[i]] = pz / -az
                 continue
@@ -361,26 +378,30 @@ def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, 
                 sensordata[b, ray_adr[i]] = -1.0
                 continue
             dx, dy = ax / norm, ay / norm
-            best = 1e30
+            best, reach = 1e30, ray_cutoff[i]
             for k in range(boxes.shape[0]):
-                if boxes[k, 5] <= pz <= boxes[k, 6]:
+                if boxes[k, 5] <= pz and pz <= boxes[k, 6] and max(abs(px - boxes[k, 0]), abs(py - boxes[k, 1])) - boxes[k, 9] < reach:
                     t = _ray_box(px, py, dx, dy, boxes[k])
                     if 0 <= t < best:
                         best = t
             for k in range(circles.shape[0]):
-                if circles[k, 3] <= pz <= circles[k, 4]:
+                if circles[k, 3] <= pz and pz <= circles[k, 4]:
                     cx, cy = circles[k, 0], circles[k, 1]
                     m = int(circles[k, 5])
                     if m >= 0:
                         cx += mocap_pos[b, m, 0]
                         cy += mocap_pos[b, m, 1]
-                    t = _ray_circle(px, py, dx, dy, cx, cy, circles[k, 2])
-                    if 0 <= t < best:
-                        best = t
+                    if max(abs(px - cx), abs(py - cy)) - circles[k, 2] < reach:
+                        t = _ray_circle(px, py, dx, dy, cx, cy, circles[k, 2])
+                        if 0 <= t < best:
+                            best = t
             for o in range(nrobot):
-                if o != r and floats[o, 3] <= pz <= floats[o, 4]:
+                if o != r and floats[o, 3] <= pz and pz <= floats[o, 4]:
                     ao = ints[o, 0]
-                    t = _ray_circle(px, py, dx, dy, qpos[b, ao], qpos[b, ao + 1], floats[o, 2])
-                    if 0 <= t < best:
-                        best = t
-            sensordata[b, ray_adr[i]] = best if best < 1e30 else -1.0
+                    if max(abs(px - qpos[b, ao]), abs(py - qpos[b, ao + 1])) - floats[o, 2] < reach:
+                        t = _ray_circle(px, py, dx, dy, qpos[b, ao], qpos[b, ao + 1], floats[o, 2])
+                        if 0 <= t < best:
+                            best = t
+            # as MuJoCo: a hit beyond the cutoff reads as the cutoff, no hit as -1 (what lies
+            # beyond the cutoff is skipped, so it may read -1 here: a sensor reads both as nothing)
+            sensordata[b, ray_adr[i]] = -1.0 if best >= 1e30 else min(best, reach)

@@ -1,0 +1,239 @@
+"""The wheeled robots: their drive, sensors, the kinematic2d engine, and the example tasks."""
+
+import numpy as np
+import pytest
+from omegaconf import open_dict
+
+import farsa
+from farsa.errors import FarsaError, MissingPartsError
+
+from conftest import ROOT, run_farsa
+
+EXAMPLES = {
+    "khepera": ["+robot=khepera", "+task=discrimination"],
+    "epuck": ["+robot=epuck", "+task=obstacle_avoidance"],
+    "marxbot": ["+robot=marxbot", "+task=aggregation"],
+}
+
+
+def experiment(robot, *overrides, quiet=True, extra_sensors=()):
+    """The robot's example task in a 3 m arena, noise off (for exact readings) if quiet."""
+    cfg = farsa.compose(EXAMPLES[robot] + ["task.trials=1", "task.arena_side=3"] + list(overrides))
+    with open_dict(cfg):
+        if quiet:
+            for sensor in cfg.task.sensors:
+                sensor.noise = {"kind": "none", "amount": 0.0}
+        cfg.task.sensors = list(cfg.task.sensors) + list(extra_sensors)
+    return farsa.compile(cfg)
+
+
+def place(exp, robots, props=None):
+    """Trials with the robots at (x, y, yaw) and the props at (x, y) (default: far away)."""
+    trials = exp.task.training_trials(np.random.default_rng(0))
+    trials["robots"] = np.array([robots], dtype=float)
+    trials["props"] = np.array([props if props is not None else [[1.3, 1.3 - 0.2 * i] for i in range(trials["props"].shape[1])]],
+                               dtype=float).reshape(1, -1, 2)
+    return trials
+
+
+def drive(exp, trials, wheels, others=0.5, steps=None):
+    """Run with constant wheel commands ([0, 1] each, per robot); returns the sensor rows of every step."""
+    seen = []
+
+    def controller(step, inputs):
+        seen.append(inputs.copy())
+        out = np.full((len(inputs), exp.network.n_out), others)
+        out[:, :2] = wheels
+        return out
+
+    if steps is not None:
+        exp.task.trial_steps = steps
+    exp.evaluate(None, trials, controller=controller)
+    return np.array(seen)
+
+
+def pose(exp, robot=0):
+    adr = exp.task.root_adr[robot]
+    q = exp.engine.qpos[0]
+    return q[adr], q[adr + 1], np.degrees(2 * np.arctan2(q[adr + 6], q[adr + 3]))
+
+
+def columns(exp, sensor_name):
+    """The input columns of the first sensor with this name."""
+    for sensor, sl in zip(exp.sensors, exp.sensor_slices):
+        if sensor.name == sensor_name:
+            return sl
+    raise KeyError(sensor_name)
+
+
+@pytest.mark.parametrize("robot", EXAMPLES)
+@pytest.mark.parametrize("engine", ["dynamic", "kinematic2d"])
+def test_each_robot_drives_straight_at_the_commanded_speed(robot, engine):
+    exp = experiment(robot, f"engine={engine}", "task.duration_s=2")
+    start = [[-1.0, -1.0 + 0.5 * i, 0.0] for i in range(exp.robot_count)]  # side by side, heading +x
+    drive(exp, place(exp, start), [1.0, 1.0])
+    speed = exp.actuators[0].cfg.max_speed
+    for r in range(exp.robot_count):
+        x, y, yaw = pose(exp, r)
+        # 2 s at top speed; MuJoCo's wheels take a few tens of ms to spin up and sink 0.1 mm
+        assert x - start[r][0] == pytest.approx(2.0 * speed, rel=0.03)
+        assert abs(y - start[r][1]) < 1e-3 and abs(yaw) < 1.0
+
+
+def test_ir_rises_as_the_robot_nears_a_wall():
+    for engine in ("dynamic", "kinematic2d"):
+        exp = experiment("khepera", f"engine={engine}", "task.arena_side=0.6")
+        # 10 cm from the east wall, facing it, creeping at 10 % of top speed
+        seen = drive(exp, place(exp, [[0.3 - 0.035 - 0.1, 0.0, 0.0]]), [0.55, 0.55], steps=120)
+        front = seen[:, 0, columns(exp, "infrared")][:, [2, 3]].max(axis=1)  # ir2, ir3 look ahead
+        assert front[0] == 0.0  # 10 cm: out of the 5 cm range
+        assert front.max() > 0.9  # touching: saturated
+        assert np.all(np.diff(front) >= -1e-6), engine  # never falls while it closes in
+        rear = seen[:, 0, columns(exp, "infrared")][:, [6, 7]]
+        assert rear.max() == 0.0
+
+
+def test_ir_response_curve_has_range_and_saturation():
+    from farsa.components.sensors.infrared import response
+
+    d = np.array([-1.0, 0.0, 0.004, 0.005, 0.01, 0.02, 0.04, 0.05, 0.2])
+    a = response(d, 0.05, 0.005, 0.005)
+    assert a[0] == 0.0 and a[1] == a[2] == a[3] == 1.0
+    assert 1.0 > a[4] > a[5] > a[6] > a[7] == 0.0 and a[8] == 0.0
+
+
+def test_noise_is_bounded_reproducible_and_varies():
+    exp = experiment("khepera", quiet=False, *["task.duration_s=1"])
+    trials = place(exp, [[0.0, 0.0, 0.0]])  # nothing within range: a clean reading is 0
+    first = drive(exp, trials, [0.5, 0.5])[:, 0, columns(exp, "infrared")]
+    again = drive(exp, trials, [0.5, 0.5])[:, 0, columns(exp, "infrared")]
+    amount = exp.sensors[0].noise.amount
+    assert np.array_equal(first, again)
+    # uniform in [-amount, amount], clipped at 0: half the readings stay 0, the rest all differ
+    assert first.max() <= amount and first.max() > 0.5 * amount
+    assert 0.3 < np.mean(first > 0) < 0.7
+    assert len(np.unique(first[first > 0])) == np.count_nonzero(first)
+
+
+def test_camera_sees_a_coloured_object_in_the_right_sector():
+    camera = {"name": "linear_camera", "sectors": 8, "fov": 56.0, "range": 1.0}
+    for engine in ("dynamic", "kinematic2d"):
+        exp = experiment("epuck", f"engine={engine}", extra_sensors=[camera])
+        width = 56.0 / 8
+        for sector in (0, 2, 5, 7):
+            bearing = np.radians(28.0 - width * (sector + 0.5))  # the sector's centre, 0 at the left
+            eye = np.array([0.0375, 0.0])  # the camera site, at the robot's front
+            target = eye + 0.9 * np.array([np.cos(bearing), np.sin(bearing)])  # 2.5 deg wide: inside one 7 deg sector
+            props = [target] + [[1.3, 1.3 - 0.2 * i] for i in range(3)]
+            seen = drive(exp, place(exp, [[0.0, 0.0, 0.0]], props), [0.5, 0.5], steps=2)
+            image = seen[0, 0, columns(exp, "linear_camera")].reshape(8, 3)
+            rgba = exp.task.cfg.obstacle_rgba
+            np.testing.assert_allclose(image[sector], rgba[:3], atol=1e-6, err_msg=engine)
+            assert np.all(np.delete(image, sector, axis=0) == 0.0), (engine, sector, image)
+
+
+def test_two_robots_see_each_other():
+    for engine in ("dynamic", "kinematic2d"):
+        exp = experiment("marxbot", f"engine={engine}", "task.robots=2", "task.nest_radius=0")
+        # facing each other, 25 cm apart (bodies 8 cm apart: within the 10 cm IR range)
+        seen = drive(exp, place(exp, [[-0.125, 0.0, 0.0], [0.125, 0.0, 180.0 * np.pi / 180]]), [0.5, 0.5], others=1.0,
+                     steps=3)
+        last = seen[-1]  # LEDs and signals were set by the step before
+        for robot in (0, 1):
+            image = last[robot, columns(exp, "linear_camera")].reshape(8, 3)
+            # 0 deg ahead lies between sectors 3 and 4 of the 360 deg camera; the LEDs are red
+            assert image[3, 0] == 1.0 and image[4, 0] == 1.0 and image[[0, 1, 2, 5, 6, 7]].max() == 0.0, (engine, image)
+            ir = last[robot, columns(exp, "infrared")]
+            assert ir[0] > 0.0 and ir[6] == 0.0  # ir0 straight ahead sees the other; ir12 behind sees nothing
+            signal = last[robot, columns(exp, "signal_receiver")]
+            assert signal[0] > 0.8 and signal[1:].max() == 0.0  # sector 0 is ahead
+
+
+def test_ground_sensors_see_the_dark_nest():
+    for engine in ("dynamic", "kinematic2d"):
+        exp = experiment("marxbot", f"engine={engine}", "task.robots=2")
+        seen = drive(exp, place(exp, [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]), [0.5, 0.5], steps=2)
+        ground = seen[0, :, columns(exp, "ground")]
+        assert ground[0].max() < 0.15 and ground[1].min() > 0.85  # on the nest, on the light floor
+
+
+@pytest.mark.parametrize("robot", ["khepera", "epuck"])
+@pytest.mark.parametrize("wheels", [[1.0, 1.0], [0.25, 0.75], [0.7, 0.9], [0.8, 0.2]], ids=["straight", "spin", "arc", "spin-right"])
+def test_kinematic2d_agrees_with_dynamic(robot, wheels):
+    poses = {}
+    for engine in ("dynamic", "kinematic2d"):
+        exp = experiment(robot, f"engine={engine}", "task.duration_s=3")
+        drive(exp, place(exp, [[-0.5, 0.0, 0.0]]), wheels)
+        poses[engine] = np.array(pose(exp))
+    travelled = np.hypot(*(poses["kinematic2d"][:2] - [-0.5, 0.0]))
+    gap = np.hypot(*(poses["dynamic"][:2] - poses["kinematic2d"][:2]))
+    turn = (poses["dynamic"][2] - poses["kinematic2d"][2] + 180) % 360 - 180
+    # within 3 % of the way travelled (plus 2 mm), and 4 % of the turn (plus 2 deg)
+    assert gap < 0.03 * travelled + 0.002, poses
+    kinematic_turn = np.degrees(exp.actuators[0].max_omega * exp.robot.body.wheel_radius * 2 * (wheels[1] - wheels[0])
+                                / exp.robot.body.wheel_base * 3.0)
+    assert abs(turn) < 0.04 * abs(kinematic_turn) + 2.0, poses
+
+
+def test_kinematic2d_stops_robots_at_walls_and_each_other():
+    exp = experiment("khepera", "task.arena_side=0.6", "task.duration_s=5")
+    drive(exp, place(exp, [[0.0, 0.0, 0.0]], [[-0.2, -0.2]]), [1.0, 1.0])
+    x, y, _ = pose(exp)
+    assert x == pytest.approx(0.3 - 0.035, abs=1e-9) and abs(y) < 1e-9
+    exp = experiment("marxbot", "task.robots=2", "task.duration_s=3")
+    drive(exp, place(exp, [[-0.5, 0.0, 0.0], [0.5, 0.0, np.pi]]), [1.0, 1.0])
+    assert pose(exp, 1)[0] - pose(exp, 0)[0] == pytest.approx(2 * 0.085, abs=1e-6)
+
+
+def test_kinematic2d_refuses_what_it_cannot_run():
+    with pytest.raises(FarsaError, match="engine=kinematic2d"):
+        farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "engine=kinematic2d"]))
+
+
+def test_an_icub_task_on_a_wheeled_robot_says_what_the_robot_lacks():
+    with pytest.raises(MissingPartsError, match="task 'reach' needs joints that robot 'khepera' lacks: l_elbow"):
+        farsa.compile(farsa.compose(["+robot=khepera", "+task=reach"]))
+    with pytest.raises(MissingPartsError, match="task 'discrimination' needs joints that robot 'icub' lacks: left_wheel, right_wheel"):
+        farsa.compile(farsa.compose(["+robot=icub", "+task=discrimination"]))
+
+
+def test_clones_share_one_genome_and_the_world_is_scored_once():
+    exp = experiment("marxbot", "task.trials=2", "task.duration_s=1")
+    params = np.random.default_rng(0).uniform(-5, 5, (3, exp.num_parameters))
+    trials = exp.task.training_trials(np.random.default_rng(1))
+    fitness, per_trial, _ = exp.evaluate(params, trials)
+    assert per_trial.shape == (3, 2) and exp._inputs.shape[0] == 3 * 2 * 4
+    # an individual's result does not depend on who shares the batch
+    alone, _, _ = exp.evaluate(params[1:2], trials)
+    assert alone[0] == pytest.approx(fitness[1], abs=1e-12)
+
+
+def evolved_against_first_generation(robot, overrides, seed):
+    """(best first-generation genome, evolved champion): fitness on the same post-evaluation trials."""
+    exp = farsa.compile(farsa.compose(EXAMPLES[robot] + overrides + [f"seed={seed}", "engine.threads=1"]))
+    first = exp.make_algorithm(np.random.SeedSequence(seed, spawn_key=(0,))).ask()  # generation 1's genomes
+    result = exp.evolve(post_evaluate=False)
+    trials = exp.task.post_evaluation_trials()
+    return exp.evaluate(first, trials)[0].max(), exp.evaluate(result["best_params"], trials)[0][0], result["history"]
+
+
+def test_a_short_evolution_raises_the_best_obstacle_avoidance_fitness():
+    before, after, history = evolved_against_first_generation(
+        "epuck", ["algorithm.generations=6", "task.trials=2", "task.duration_s=10", "task.post_evaluation_trials=10"], seed=1)
+    assert after > before * 1.2, (before, after, [round(g["best"], 3) for g in history])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot,generations", [("khepera", 100), ("marxbot", 30)])
+def test_evolution_raises_the_best_fitness_of_the_collective_and_discrimination_examples(robot, generations):
+    before, after, history = evolved_against_first_generation(robot, [f"algorithm.generations={generations}"], seed=1)
+    assert after > before * 1.2, (before, after, [round(g["best"], 3) for g in history])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", EXAMPLES)
+def test_each_example_evolves_from_the_command_line(robot, tmp_path):
+    out = run_farsa(EXAMPLES[robot] + ["algorithm.generations=5", f"hydra.run.dir={tmp_path}"], cwd=ROOT)
+    assert out.returncode == 0, out.stderr[-2000:]
+    exp_run = farsa.compile(farsa.compose(EXAMPLES[robot]))
+    assert (tmp_path / "run.mcap").exists() and exp_run.num_parameters > 0
