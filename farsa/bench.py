@@ -115,6 +115,11 @@ CASES = {
     "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
     "reach-dynamic+early-end": (["+robot=icub", "+task=reach", "engine=dynamic"], 40),
     "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
+    # the wheeled examples, with their own trial counts
+    "discrimination-kinematic2d": (["+robot=khepera", "+task=discrimination"], 40),
+    "discrimination-dynamic": (["+robot=khepera", "+task=discrimination", "engine=dynamic"], 40),
+    "obstacle_avoidance-kinematic2d": (["+robot=epuck", "+task=obstacle_avoidance"], 40),
+    "aggregation-kinematic2d": (["+robot=marxbot", "+task=aggregation"], 40),
 }
 
 
@@ -125,7 +130,7 @@ def run(quick: bool) -> list[dict]:
         trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
         extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
         if quick:
-            extra += ["task.duration_s=4"] if case.startswith("reach-") else ["task.trial_steps=40"]
+            extra += ["task.trial_steps=40"] if case.startswith("reach_grasp") else ["task.duration_s=4"]
         for threads in sorted({1, cores}):
             cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
@@ -145,7 +150,7 @@ def run(quick: bool) -> list[dict]:
 
 def _row(row: dict) -> str:
     replay = f"{row['ratio_vs_replay']:>16.3f}" if "ratio_vs_replay" in row else f"{'-':>16}"
-    return (f"{row['case']:<26}{row['batch']:>7}{row['threads']:>8}{row['x_real_time']:>14,.0f}"
+    return (f"{row['case']:<32}{row['batch']:>7}{row['threads']:>8}{row['x_real_time']:>14,.0f}"
             f"{row['ratio_vs_raw']:>14.3f}{row['ratio_vs_loop']:>15.1f}{replay}")
 
 
@@ -174,7 +179,7 @@ def budget(rows: list[dict]) -> list[str]:
     lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
     for row in rows:
         if row["case"].startswith("reach-"):
-            lines.append(f"  {row['case']:<26} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
+            lines.append(f"  {row['case']:<32} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
     return lines
 
 
@@ -183,7 +188,7 @@ def main(argv=None) -> None:
     parser.add_argument("--quick", action="store_true", help="small batches and short trials: under a minute")
     parser.add_argument("--out", help="write the rows as JSON to this file")
     args = parser.parse_args(argv)
-    print(f"{'case':<26}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
+    print(f"{'case':<32}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
           f"{'ratio_vs_replay':>16}")
     rows = run(args.quick)
     print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")

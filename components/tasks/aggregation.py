@@ -1,9 +1,10 @@
 """Collective aggregation: N robots, one genome, gather into a group.
 
 The world holds `robots` marXbots (clones of the evaluated genome) at random places. Each
-step scores 1 - (mean distance of the robots to their centroid) / (half the arena's
-diagonal); a trial's fitness is the mean over its last `scored_fraction` of steps, in
-[0, 1]. The robots can find each other with the camera (seeing the others' LEDs), the
+step scores 1 - s / s0, clipped to [0, 1], with s the mean distance of the robots to
+their centroid and s0 its value at the start: 0 for a group no tighter than it began, 1
+for robots all at one point. A trial's fitness is the mean over its last
+`scored_fraction` of steps. The robots can find each other with the camera (seeing the others' LEDs), the
 signal receiver (hearing their signals) and IR up close; a dark nest at the arena's
 centre, which the ground sensors see, is a place to meet.
 """
@@ -45,17 +46,22 @@ class Aggregation(ArenaTask):
     def reset(self, sim, trials, individuals) -> None:
         super().reset(sim, trials, individuals)
         self.total = np.zeros(len(self.alive))
-        self.spread = np.zeros(len(self.alive))
+        self.start_spread = np.maximum(self.measure_spread(sim), 1e-9)  # from the trial's placement
+        self.spread = self.start_spread.copy()
+
+    def measure_spread(self, sim) -> np.ndarray:
+        x, y, _ = poses(sim.qpos, self.root_adr)
+        return np.hypot(x - x.mean(axis=1, keepdims=True), y - y.mean(axis=1, keepdims=True)).mean(axis=1)
 
     def step(self, sim, step: int) -> None:
-        x, y, _ = poses(sim.qpos, self.root_adr)
-        self.spread = np.hypot(x - x.mean(axis=1, keepdims=True), y - y.mean(axis=1, keepdims=True)).mean(axis=1)
+        self.spread = self.measure_spread(sim)
         if step >= self.first_scored:
-            self.total += 1.0 - self.spread / (self.cfg.arena_side / np.sqrt(2))
+            self.total += np.clip(1.0 - self.spread / self.start_spread, 0.0, 1.0)
 
     def score(self, sim, trials) -> tuple[np.ndarray, dict]:
         fitness = self.total / (self.trial_steps - self.first_scored)
-        return fitness, {"final_spread_m": self.spread.copy()}
+        return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy()}
 
     def report(self, details: dict) -> dict:
-        return {"trials": int(len(details["final_spread_m"])), "mean_final_spread_m": float(np.mean(details["final_spread_m"]))}
+        return {"trials": int(len(details["final_spread_m"])), "mean_start_spread_m": float(np.mean(details["start_spread_m"])),
+                "mean_final_spread_m": float(np.mean(details["final_spread_m"]))}

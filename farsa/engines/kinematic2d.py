@@ -31,7 +31,7 @@ from . import running
 @dataclasses.dataclass
 class Kinematic2dEngineConfig(ComponentConfig):
     name: str = "kinematic2d"
-    timestep: float = 0.02  # s; must divide the task's control period
+    timestep: float = 0.02  # s; must divide the task's control period (arcs are exact: it only paces collisions)
     threads: int = 0  # 0: every core
 
 
