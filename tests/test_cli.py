@@ -25,7 +25,8 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("task.trials=abc", "bad value for 'task.trials'"),
         ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: cmaes, reach_grasp, steady_state"),
         ("task.encodings.unsteady.sensors.0.name=sonar",
-         "unknown sensor 'sonar'; available: image_offset, joint_position, relative_position, touch"),
+         "unknown sensor 'sonar'; available: ground, image_offset, infrared, joint_position, linear_camera, "
+         "relative_position, signal_receiver, touch, wheel_speed"),
         ("network.neuron=spiking", "unknown neuron 'spiking'; available: leaky_integrator, logistic, threshold"),
         ("task.encodings.unsteady.actuators.0.joints=[torso_yaw,l_wrist_twist]",
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),
@@ -59,7 +60,7 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):
 def test_unknown_robot_lists_the_available_ones(tmp_path):
     result = run_farsa(["+robot=icb", "+task=reach"], cwd=tmp_path)
     assert result.returncode == 2
-    assert "unknown robot 'icb' (did you mean 'icub'?); available: icub" in result.stderr
+    assert "unknown robot 'icb' (did you mean 'icub'?); available: epuck, icub, khepera, marxbot" in result.stderr
 
 
 def test_missing_task_says_how_to_add_one(tmp_path):
