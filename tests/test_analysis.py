@@ -74,6 +74,18 @@ def test_open_sweep_has_one_row_per_job_with_its_overrides(reach_sweep):
     assert set(jobs["status"]) == {"finished"} and jobs["post.reached_percent"].between(0, 100).all()
 
 
+def test_open_sweep_lists_failed_jobs_too(reach_sweep, tmp_path):
+    import shutil
+
+    sweep = tmp_path / "sweep"
+    shutil.copytree(reach_sweep, sweep)
+    (sweep / "4").mkdir()
+    (sweep / "4" / "FAILED").write_text("FarsaError: something broke")
+    jobs = open_sweep(sweep).jobs
+    assert jobs["job"].tolist() == ["0", "1", "2", "3", "4"]
+    assert jobs["status"].tolist() == ["finished"] * 4 + ["failed"]
+
+
 def test_a_replay_round_trips_and_its_frames_are_consistent(reach_run):
     from mcap.reader import make_reader
     from mcap_protobuf.decoder import DecoderFactory

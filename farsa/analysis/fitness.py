@@ -1,8 +1,9 @@
 """`fitness RUN...|SWEEP`: best and mean fitness per generation; mean +- std over seeds.
 
 FARSA's statistics viewer: runs that differ only by seed form one condition, drawn as
-the mean of their best-so-far curves with a band of one standard deviation, and the
-mean of their population means dashed. A single run shows its own curves.
+the mean of their per-generation best with a band of one standard deviation, and the
+mean of their population means dashed. A single run shows its own curves. Conditions
+are named by the overrides that differ between them.
 """
 
 from __future__ import annotations
@@ -22,16 +23,18 @@ def run(args) -> list:
     for r in runs:
         if len(r.generations):
             groups.setdefault(condition(r), []).append(r.generations)
-    fig, axes = figure()
+    shared = set.intersection(*(set(label.split()) for label in groups)) if len(groups) > 1 else set()
+    names = {label: " ".join(t for t in label.split() if t not in shared) or label for label in groups}
+    fig, axes = figure(size=(8.0, 4.8 + 0.22 * 2 * len(groups)))
     ax = axes[0, 0]
     colors = iter(["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9"] * 10)
     for label, tables in groups.items():
         color = next(colors)
         length = min(len(t) for t in tables)  # seeds of one sweep may have run for different lengths
         x = tables[0]["generation"].to_numpy()[:length] + 1
-        best = np.array([np.maximum.accumulate(t["best"].to_numpy()[:length]) for t in tables])
+        best = np.array([t["best"].to_numpy()[:length] for t in tables])
         mean = np.array([t["mean"].to_numpy()[:length] for t in tables])
-        name = label if len(groups) > 1 else ""
+        name = names[label] if len(groups) > 1 else ""
         if len(tables) == 1:
             ax.plot(x, best[0], color=color, label=f"{name} best".strip())
             ax.plot(x, mean[0], color=color, linestyle="--", label=f"{name} mean".strip())
@@ -46,5 +49,5 @@ def run(args) -> list:
     ax.set_ylabel("fitness")
     ax.set_title(f"fitness, {sum(map(len, groups.values()))} run(s)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1 if len(groups) > 2 else 2)
     return [save(fig, output_path(args.out, where, "fitness.png"))]
