@@ -55,15 +55,19 @@ def run(args) -> list:
     for r in runs:
         for key in COMPONENTS:
             curves.setdefault(key, []).append([np.mean(b["trials"][key]) for b in r.best if key in b.get("trials", {})])
+    window = 1
     for key, name in COMPONENTS.items():
         length = min(map(len, curves[key]))
         if length:
             values = np.array([c[:length] for c in curves[key]]).mean(axis=0)
-            ax.plot(np.arange(1, length + 1), values, label=f"{key}: {name}")
+            window = max(1, length // 25)  # the champion changes every generation: smooth the noise
+            smooth = np.convolve(values, np.ones(window) / window, mode="valid")
+            ax.plot(np.arange(window, length + 1), smooth, label=f"{key}: {name}")
     ax.set_xlabel("generation")
     ax.set_ylabel("mean over the best's trials")
-    ax.set_title(f"fitness components (eqs. 6-11), {len(runs)} run(s)")
+    ax.set_title(f"fitness components (eqs. 6-11), {len(runs)} run(s)"
+                 + (f", running mean of {window} generations" if window > 1 else ""))
     ax.set_ylim(-0.02, 1.02)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
+    ax.legend(fontsize=8, ncol=6, loc="upper center", bbox_to_anchor=(0.5, -0.15))
     return [md, save(fig, md.with_name("grasp_components.png"))]
