@@ -67,7 +67,8 @@ def run(cfg: DictConfig) -> int:
         log.warning("%s", stop)
         print(f"farsa: {stop} hydra.run.dir={run_dir}", file=sys.stderr)
         sys.exit(128 + stop.signum)
-    log.info("run log: %s", run_dir)
+    log.info("run log: %s (look at it: python -m farsa.analysis fitness|neurons|replay|lesion %s; "
+             "python -m farsa.view %s)", run_dir, run_dir, run_dir)
     return 0
 
 
