@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numba
 import numpy as np
 
 from .errors import require
@@ -23,16 +24,37 @@ class NoiseConfig:
     amount: float = 0.0  # uniform: half-width; gaussian: standard deviation (sensor units, [0, 1])
 
 
-def _mix(x: np.ndarray) -> np.ndarray:
-    """splitmix64's finaliser: a well-spread 64-bit hash, elementwise (wraps by design)."""
+@numba.njit(cache=True)
+def _mix_one(x):  # pragma: no cover - compiled
+    """splitmix64's finaliser: a well-spread 64-bit hash (uint64 arithmetic wraps by design)."""
     x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
     x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
     return x ^ (x >> np.uint64(31))
 
 
-def _unit(x: np.ndarray) -> np.ndarray:
-    """Hashes to uniform floats in (0, 1)."""
-    return ((x >> np.uint64(11)).astype(np.float64) + 0.5) / float(1 << 53)
+_mix = numba.vectorize(["uint64(uint64)"], cache=True)(_mix_one.py_func)  # the same hash, elementwise
+
+
+@numba.njit(cache=True)
+def _unit(x):  # pragma: no cover - compiled
+    """A hash to a uniform float in (0, 1)."""
+    return (np.float64(x >> np.uint64(11)) + 0.5) / 9007199254740992.0  # 2**53
+
+
+@numba.njit(cache=True)
+def _add_noise(out, keys, step, gaussian, amount):  # pragma: no cover - compiled
+    """out[i, j] += the noise of (key i, step, channel j), then clip to [0, 1]."""
+    golden = np.uint64(0x9E3779B97F4A7C15)
+    base = np.uint64(step) * golden
+    for i in range(out.shape[0]):
+        for j in range(out.shape[1]):
+            h = _mix_one(keys[i] ^ (base + np.uint64(j)))
+            if gaussian:  # Box-Muller on two hashes of the same counter
+                u1, u2 = _unit(h), _unit(_mix_one(h ^ golden))
+                noise = np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2) * amount
+            else:
+                noise = (2.0 * _unit(h) - 1.0) * amount
+            out[i, j] = min(max(out[i, j] + noise, 0.0), 1.0)
 
 
 class Noise:
@@ -63,13 +85,4 @@ class Noise:
         if not self.enabled:
             return
         self.step += 1
-        with np.errstate(over="ignore"):
-            counter = np.uint64(self.step) * _GOLDEN + np.arange(out.shape[1], dtype=np.uint64)
-            h = _mix(self.keys[:, None] ^ counter[None, :])
-            if self.kind == "uniform":
-                noise = (2.0 * _unit(h) - 1.0) * self.amount
-            else:  # Box-Muller on two hashes of the same counter
-                u1, u2 = _unit(h), _unit(_mix(h ^ _GOLDEN))
-                noise = np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2) * self.amount
-        out += noise
-        np.clip(out, 0.0, 1.0, out=out)
+        _add_noise(out, self.keys, self.step, self.kind == "gaussian", self.amount)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 from typing import List
 
+import numba
 import numpy as np
 
 from farsa.errors import require
@@ -34,11 +35,30 @@ class InfraredConfig(PlanarSensorConfig):
     aperture: float = 40.0  # degrees, the cone the rays span
 
 
-def response(distance: np.ndarray, range_: float, saturation: float, offset: float) -> np.ndarray:
-    """The IR reading for distances (m; negative: nothing hit)."""
-    g = lambda d: 1.0 / (d + offset) ** 2  # noqa: E731
-    a = (g(np.maximum(distance, 0.0)) - g(range_)) / (g(saturation) - g(range_))
-    return np.where((distance < 0) | (distance >= range_), 0.0, np.clip(a, 0.0, 1.0))
+@numba.njit(cache=True)
+def activation(distance, range_, saturation, offset):  # pragma: no cover - compiled
+    """The IR reading for one distance (m; negative: nothing hit)."""
+    if distance < 0 or distance >= range_:
+        return 0.0
+    far, near = 1.0 / (range_ + offset) ** 2, 1.0 / (saturation + offset) ** 2
+    return min(max((1.0 / (distance + offset) ** 2 - far) / (near - far), 0.0), 1.0)
+
+
+response = numba.vectorize(["float64(float64, float64, float64, float64)"], cache=True)(activation.py_func)
+
+
+@numba.njit(cache=True)
+def _readings(sensordata, adr, out, range_, saturation, offset):  # pragma: no cover - compiled
+    """out (nsim, N, sites): each sensor's reading from the nearest hit of its rays."""
+    for b in range(out.shape[0]):
+        for n in range(adr.shape[0]):
+            for s in range(adr.shape[1]):
+                nearest = -1.0
+                for r in range(adr.shape[2]):
+                    d = sensordata[b, adr[n, s, r]]
+                    if d >= 0 and (nearest < 0 or d < nearest):
+                        nearest = d
+                out[b, n, s] = activation(nearest, range_, saturation, offset)
 
 
 def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
@@ -87,9 +107,7 @@ class Infrared(PlanarSensor):
                               for s in self.cfg.sites] for p in experiment.prefixes])
 
     def measure(self, sim, out) -> None:
-        distance = sim.field("sensordata")[:, self.adr]  # (nsim, N, sites, rays)
-        distance = np.where(distance < 0, np.inf, distance).min(axis=-1)
-        out[:] = response(np.where(np.isinf(distance), -1.0, distance), *self.curve)
+        _readings(sim.field("sensordata"), self.adr, out, *self.curve)
 
     def describe(self) -> dict:
         return super().describe() | {"range_m": self.cfg.range, "saturation_m": self.cfg.saturation, "rays": self.cfg.rays}

@@ -4,5 +4,5 @@ defaults:
   - _self_
 
 name: kinematic2d
-timestep: 0.02  # s; must divide the task's control period (arcs are exact: it only paces collisions)
+timestep: 0.05  # s, the longest substep (arcs are exact: it only paces the collision checks)
 threads: 0      # 0: all cores

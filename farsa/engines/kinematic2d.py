@@ -1,9 +1,9 @@
 """A 2-D kinematic engine for differential-drive robots on a flat floor (FARSA's kinematic mode).
 
 No dynamics: each robot moves exactly as its wheels' commanded speeds say (the arc of a
-differential drive, integrated exactly over each `timestep`), and a robot that overlaps
-a wall, a prop or another robot is pushed back out along the contact normal (circle-box
-and circle-circle collisions). What the sensors read follows from the same geometry:
+differential drive, exact over each substep of at most `timestep`), and a robot that
+overlaps a wall, a prop or another robot is pushed back out along the contact normal
+(circle-box and circle-circle collisions). What the sensors read follows from the same geometry:
 sites move rigidly with their robot, and MuJoCo rangefinder sensors become ray casts
 against the walls (upright boxes), the upright cylinders (static or mocap) and the other
 robots' bodies, each within its height, so an IR sensor reads the same on both engines.
@@ -31,7 +31,7 @@ from . import running
 @dataclasses.dataclass
 class Kinematic2dEngineConfig(ComponentConfig):
     name: str = "kinematic2d"
-    timestep: float = 0.02  # s; must divide the task's control period (arcs are exact: it only paces collisions)
+    timestep: float = 0.05  # s, the longest substep (arcs are exact: it only paces the collision checks)
     threads: int = 0  # 0: every core
 
 
@@ -45,11 +45,8 @@ class Kinematic2dEngine(Component):
 
     def configure(self, arena, control_dt: float) -> None:
         require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
-        substeps = control_dt / self.cfg.timestep
-        if self.cfg.timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
-            raise FarsaError(f"engine.timestep={self.cfg.timestep} must divide the control period {control_dt} s; "
-                             f"try {control_dt / max(1, round(substeps))}")
-        self.substeps = int(round(substeps))
+        require(self.cfg.timestep > 0, "engine.timestep", "positive", self.cfg.timestep)
+        self.substeps = max(1, int(np.ceil(control_dt / self.cfg.timestep - 1e-9)))  # equal substeps, none longer
         self.control_dt = control_dt
 
     @property
@@ -179,7 +176,11 @@ class Kinematic2dEngine(Component):
         ray_cutoff = np.where(model.sensor_cutoff[rangefinders] > 0, model.sensor_cutoff[rangefinders], np.inf)
         self._robots = (ints, floats)
         self._world = (np.array(boxes).reshape(-1, 10), np.array(circles).reshape(-1, 6))
-        self._sites = (site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff)
+        # rays from one spot (an IR sensor's cone) share one cull of what lies within reach
+        same = np.zeros(len(ray_site), dtype=bool)
+        same[1:] = (site_robot[ray_site[1:]] == site_robot[ray_site[:-1]]) & (ray_cutoff[1:] == ray_cutoff[:-1]) \
+            & np.all(site_local[ray_site[1:]] == site_local[ray_site[:-1]], axis=1)
+        self._sites = (site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff, ~same)
         self.robot_count = len(robots)
 
     def field(self, name: str) -> np.ndarray:
@@ -209,11 +210,12 @@ class Kinematic2dEngine(Component):
         _move(self.qpos, self.qvel, self.ctrl, self.mocap_pos, active, self.substeps, self.control_dt / self.substeps,
               *self._robots, *self._world)
         self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
-        self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
+        if self.failed.any():
+            self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
         self.forward(ids)
 
     def describe(self) -> dict:
-        return {"name": self.name, "timestep_s": self.cfg.timestep, "substeps_per_control_step": self.substeps,
+        return {"name": self.name, "timestep_s": self.control_dt / self.substeps, "substeps_per_control_step": self.substeps,
                 "motion": "exact differential-drive arcs, circle-box and circle-circle push-out", "threads": self.threads}
 
 
@@ -337,9 +339,11 @@ def _ray_box(px, py, dx, dy, box):  # pragma: no cover - compiled
 
 @numba.njit(parallel=True, cache=True)
 def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, circles,
-           site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff):  # pragma: no cover - compiled
+           site_robot, site_mocap, site_local, site_axis, ray_site, ray_adr, ray_cutoff, cull):  # pragma: no cover - compiled
     nsim, nsite, nrobot = qpos.shape[0], site_robot.shape[0], ints.shape[0]
-    heading = np.empty((nsim, nrobot, 2))  # one allocation per call, not per simulation
+    heading = np.empty((nsim, nrobot, 2))  # scratch: one allocation per call, not per simulation
+    near_box = np.empty((nsim, boxes.shape[0]), dtype=np.int64)
+    near_circle = np.empty((nsim, circles.shape[0] + nrobot, 3))  # x, y, radius
     for b in numba.prange(nsim):
         if not active[b]:
             continue
@@ -363,6 +367,7 @@ def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, 
             else:
                 for k in range(3):
                     site_xpos[b, s, k] = site_local[s, k]
+        nbox, ncircle = 0, 0
         for i in range(ray_site.shape[0]):
             s = ray_site[i]
             r = site_robot[s]
@@ -378,30 +383,41 @@ def _sense(qpos, mocap_pos, site_xpos, sensordata, active, ints, floats, boxes, 
                 sensordata[b, ray_adr[i]] = -1.0
                 continue
             dx, dy = ax / norm, ay / norm
-            best, reach = 1e30, ray_cutoff[i]
-            for k in range(boxes.shape[0]):
-                if boxes[k, 5] <= pz and pz <= boxes[k, 6] and max(abs(px - boxes[k, 0]), abs(py - boxes[k, 1])) - boxes[k, 9] < reach:
-                    t = _ray_box(px, py, dx, dy, boxes[k])
-                    if 0 <= t < best:
-                        best = t
-            for k in range(circles.shape[0]):
-                if circles[k, 3] <= pz and pz <= circles[k, 4]:
-                    cx, cy = circles[k, 0], circles[k, 1]
-                    m = int(circles[k, 5])
-                    if m >= 0:
-                        cx += mocap_pos[b, m, 0]
-                        cy += mocap_pos[b, m, 1]
-                    if max(abs(px - cx), abs(py - cy)) - circles[k, 2] < reach:
-                        t = _ray_circle(px, py, dx, dy, cx, cy, circles[k, 2])
-                        if 0 <= t < best:
-                            best = t
-            for o in range(nrobot):
-                if o != r and floats[o, 3] <= pz and pz <= floats[o, 4]:
-                    ao = ints[o, 0]
-                    if max(abs(px - qpos[b, ao]), abs(py - qpos[b, ao + 1])) - floats[o, 2] < reach:
-                        t = _ray_circle(px, py, dx, dy, qpos[b, ao], qpos[b, ao + 1], floats[o, 2])
-                        if 0 <= t < best:
-                            best = t
+            reach = ray_cutoff[i]
+            if cull[i]:  # what lies within reach of this spot, at its height
+                nbox, ncircle = 0, 0
+                for k in range(boxes.shape[0]):
+                    if boxes[k, 5] <= pz and pz <= boxes[k, 6] \
+                            and max(abs(px - boxes[k, 0]), abs(py - boxes[k, 1])) - boxes[k, 9] < reach:
+                        near_box[b, nbox] = k
+                        nbox += 1
+                for k in range(circles.shape[0]):
+                    if circles[k, 3] <= pz and pz <= circles[k, 4]:
+                        cx, cy = circles[k, 0], circles[k, 1]
+                        m = int(circles[k, 5])
+                        if m >= 0:
+                            cx += mocap_pos[b, m, 0]
+                            cy += mocap_pos[b, m, 1]
+                        if max(abs(px - cx), abs(py - cy)) - circles[k, 2] < reach:
+                            near_circle[b, ncircle, 0], near_circle[b, ncircle, 1] = cx, cy
+                            near_circle[b, ncircle, 2] = circles[k, 2]
+                            ncircle += 1
+                for o in range(nrobot):
+                    if o != r and floats[o, 3] <= pz and pz <= floats[o, 4]:
+                        ao = ints[o, 0]
+                        if max(abs(px - qpos[b, ao]), abs(py - qpos[b, ao + 1])) - floats[o, 2] < reach:
+                            near_circle[b, ncircle, 0], near_circle[b, ncircle, 1] = qpos[b, ao], qpos[b, ao + 1]
+                            near_circle[b, ncircle, 2] = floats[o, 2]
+                            ncircle += 1
+            best = 1e30
+            for j in range(nbox):
+                t = _ray_box(px, py, dx, dy, boxes[near_box[b, j]])
+                if 0 <= t < best:
+                    best = t
+            for j in range(ncircle):
+                t = _ray_circle(px, py, dx, dy, near_circle[b, j, 0], near_circle[b, j, 1], near_circle[b, j, 2])
+                if 0 <= t < best:
+                    best = t
             # as MuJoCo: a hit beyond the cutoff reads as the cutoff, no hit as -1 (what lies
             # beyond the cutoff is skipped, so it may read -1 here: a sensor reads both as nothing)
             sensordata[b, ray_adr[i]] = -1.0 if best >= 1e30 else min(best, reach)
