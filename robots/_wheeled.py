@@ -102,5 +102,5 @@ class WheeledRobot(Robot):
 
     def describe(self) -> dict:
         b = self.body
-        return {"name": self.name, "diameter_m": 2 * b.radius, "mass_kg": b.mass, "wheel_radius_m": b.wheel_radius,
+        return {"name": self.name, "model": f"dm_control MJCF, dimensions in robots/{self.name}/README.md", "diameter_m": 2 * b.radius, "mass_kg": b.mass, "wheel_radius_m": b.wheel_radius,
                 "wheel_base_m": b.wheel_base, "ir_sensors": len(b.ir_angles), "ground_sensors": len(b.ground_sensors)}

@@ -237,3 +237,10 @@ def test_each_example_evolves_from_the_command_line(robot, tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     exp_run = farsa.compile(farsa.compose(EXAMPLES[robot]))
     assert (tmp_path / "run.mcap").exists() and exp_run.num_parameters > 0
+
+
+def test_compile_prints_a_wheeled_experiment(tmp_path):
+    out = run_farsa(EXAMPLES["khepera"] + ["action=compile"], cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-2000:]
+    for expected in ["robot     khepera", "kinematic2d", "infrared", "size 8", "wheels", "free parameters: 46"]:
+        assert expected in out.stdout, expected

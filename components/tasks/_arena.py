@@ -17,7 +17,7 @@ import numpy as np
 from farsa.component import Component, ComponentConfig
 from farsa.errors import FarsaError, require
 
-from ..sensors._planar import free_joint_adr, poses
+from ..sensors._planar import free_joint_adr
 
 
 @dataclasses.dataclass
@@ -95,19 +95,15 @@ class ArenaTask(Component):
         self.prop_radius = np.array([r for _, r, _ in self.prop_geoms()])
 
     # -- trials -------------------------------------------------------------------------
-    def place(self, rng: np.random.Generator, count: int, fixed=None) -> dict:
+    def place(self, rng: np.random.Generator, count: int) -> dict:
         """count trials of random, non-overlapping starts: robots (count, N, 3: x, y, yaw), props (count, P, 2)."""
-        c = self.cfg
-        props = np.zeros((count, len(self.prop_radius), 2)) if fixed is None else np.broadcast_to(fixed, (count, *np.shape(fixed))).copy()
+        props = np.zeros((count, len(self.prop_radius), 2))
         robots = np.zeros((count, self.robots, 3))
         for trial in range(count):
             placed = []  # (xy, radius) of what is already there
-            if fixed is None:
-                for p, radius in enumerate(self.prop_radius):
-                    props[trial, p] = self._free_spot(rng, radius, placed)
-                    placed.append((props[trial, p], radius))
-            else:
-                placed += [(props[trial, p], r) for p, r in enumerate(self.prop_radius)]
+            for p, radius in enumerate(self.prop_radius):
+                props[trial, p] = self._free_spot(rng, radius, placed)
+                placed.append((props[trial, p], radius))
             for r in range(self.robots):
                 xy = self._free_spot(rng, self.robot_radius, placed)
                 placed.append((xy, self.robot_radius))
