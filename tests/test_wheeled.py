@@ -224,10 +224,19 @@ def test_a_short_evolution_raises_the_best_obstacle_avoidance_fitness():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("robot,generations", [("khepera", 100), ("marxbot", 30)])
-def test_evolution_raises_the_best_fitness_of_the_collective_and_discrimination_examples(robot, generations):
-    before, after, history = evolved_against_first_generation(robot, [f"algorithm.generations={generations}"], seed=1)
+def test_evolution_raises_the_best_discrimination_fitness():
+    before, after, history = evolved_against_first_generation("khepera", ["algorithm.generations=100"], seed=1)
     assert after > before * 1.2, (before, after, [round(g["best"], 3) for g in history])
+
+
+@pytest.mark.slow
+def test_evolved_marxbots_aggregate():
+    # random networks already gather (they turn towards the LEDs they see), so the first
+    # generation starts near the ceiling (bodies keep the spread above ~0.12 m): the test
+    # is that the evolved group ends tight and the champion holds it
+    exp = farsa.compile(farsa.compose(EXAMPLES["marxbot"] + ["algorithm.generations=20", "engine.threads=1"]))
+    report = exp.evolve()["post_evaluation"]
+    assert report["mean_final_spread_m"] < 0.35 * report["mean_start_spread_m"], report
 
 
 @pytest.mark.slow
