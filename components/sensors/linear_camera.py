@@ -59,6 +59,7 @@ class LinearCamera(PlanarSensor):
         width = np.radians(cfg.fov) / cfg.sectors
         self.centres = np.radians(cfg.fov) / 2 - width * (np.arange(cfg.sectors) + 0.5)  # left to right
         self.half_width = width / 2
+        self.range = float(cfg.range)  # a plain float for the step loop
 
     def required_sites(self) -> list[str]:
         return [self.cfg.site]
@@ -102,7 +103,7 @@ class LinearCamera(PlanarSensor):
         distance = np.hypot(offset[..., 0], offset[..., 1])
         bearing = wrap(np.arctan2(offset[..., 1], offset[..., 0]) - yaw[..., None])
         half = np.arcsin(np.clip(self.radius / np.maximum(distance, 1e-9), 0.0, 1.0))
-        seen = distance < self.cfg.range
+        seen = distance < self.range
         seen[:, np.arange(self.robots), np.arange(self.robots)] = False  # not itself
         # (nsim, N, M, sectors): the object covers part of the sector
         covers = np.abs(wrap(bearing[..., None] - self.centres)) < half[..., None] + self.half_width

@@ -36,6 +36,7 @@ class SignalReceiver(PlanarSensor):
         require(cfg.range > 0, f"sensor {self.name}: range", "positive", cfg.range)
         self.width = 2 * np.pi / cfg.sectors
         self.size, self.labels = cfg.sectors, [f"sector{k}" for k in range(cfg.sectors)]
+        self.sectors, self.range = int(cfg.sectors), float(cfg.range)  # plain numbers for the step loop
 
     def bind(self, experiment) -> None:
         super().bind(experiment)
@@ -46,11 +47,11 @@ class SignalReceiver(PlanarSensor):
     def measure(self, sim, out) -> None:
         x, y, yaw = poses(sim.qpos, self.root_adr)
         dx, dy = x[:, None, :] - x[:, :, None], y[:, None, :] - y[:, :, None]  # (nsim, N listener, N emitter)
-        strength = np.clip(1.0 - np.hypot(dx, dy) / self.cfg.range, 0.0, 1.0)
+        strength = np.clip(1.0 - np.hypot(dx, dy) / self.range, 0.0, 1.0)
         strength[:, np.arange(self.robots), np.arange(self.robots)] = 0.0
         sector = (np.floor(wrap(np.arctan2(dy, dx) - yaw[..., None] + self.width / 2) % (2 * np.pi) / self.width)
-                  .astype(int) % self.cfg.sectors)
+                  .astype(int) % self.sectors)
         received = strength * self.emitter.state[:, None, :, 0]  # the first channel
         out[:] = 0.0
-        for k in range(self.cfg.sectors):
+        for k in range(self.sectors):
             out[..., k] = np.where(sector == k, received, 0.0).max(axis=2)
