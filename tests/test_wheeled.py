@@ -188,6 +188,31 @@ def test_kinematic2d_stops_robots_at_walls_and_each_other():
 def test_kinematic2d_refuses_what_it_cannot_run():
     with pytest.raises(FarsaError, match="engine=kinematic2d moves mobile robots"):
         farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "engine=kinematic2d"]))
+    with pytest.raises(FarsaError, match="engine=kinematic2d emulates rangefinder sensors only; grip_0_1, grip_1_0 need engine=dynamic"):
+        farsa.compile(farsa.compose(["+robot=marxbot", "+task=assembly", "engine=kinematic2d"]))
+
+
+@pytest.mark.parametrize("grip", [True, False])
+def test_the_marxbot_gripper_holds_another_robot(grip):
+    exp = farsa.compile(farsa.compose(["+robot=marxbot", "+task=assembly", "task.trials=1"]))
+    trials = {"robots": np.array([[[-0.25, 0.0, 0.0], [0.05, 0.0, 0.0]]]), "props": np.zeros((1, 0, 2))}
+    exp.task.trial_steps = 60
+
+    def push_then_pull(step, inputs):  # robot 0 drives into robot 1 for 3 s, then backs off for 3 s
+        out = np.full((len(inputs), exp.network.n_out), 0.5)
+        out[0, :2] = 0.8 if step < 30 else 0.2
+        out[:, 2] = 1.0 if grip else 0.0
+        if step == 30:
+            positions.append(exp.engine.qpos[0, exp.task.root_adr[1]])
+        return out
+
+    positions = []
+    _, per_trial, _ = exp.evaluate(None, trials, controller=push_then_pull)
+    pulled = positions[0] - exp.engine.qpos[0, exp.task.root_adr[1]]  # how far robot 1 came back with robot 0
+    if grip:
+        assert pulled > 0.2 and per_trial[0, 0] > 0.3  # robot 0 held it for most of the trial
+    else:
+        assert abs(pulled) < 0.01 and per_trial[0, 0] == 0.0
 
 
 def test_an_icub_task_on_a_wheeled_robot_says_what_the_robot_lacks():

@@ -1,8 +1,9 @@
 """The marXbot as a farsa robot component (dimensions: README.md).
 
 On top of the differential-drive base sits the rotating turret (joint `turret`, about the
-vertical axis) that carries the attachment ring; a task that drives it (e.g. with
-joint_velocity) turns it, otherwise it is welded. Its RGB LEDs are the `leds` actuator.
+vertical axis) that carries the attachment ring and its gripper; a task that drives it
+(e.g. with joint_velocity) turns it, otherwise it is welded. The gripper is the `gripper`
+actuator, its RGB LEDs the `leds` actuator.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ MARXBOT = WheeledBody(
     colour=(0.6, 0.6, 0.65, 1.0),
 )
 TURRET_RADIUS, TURRET_HEIGHT = 0.080, 0.030
+GRIPPER_REACH = 0.020  # m beyond the ring: the jaw's tip lies 1.5 cm outside the body
 
 
 @dataclasses.dataclass
@@ -46,7 +48,12 @@ class Marxbot(WheeledRobot):
         turret.add("joint", name="turret", type="hinge", axis=[0, 0, 1], range=[-np.pi, np.pi], damping=0.01)
         turret.add("geom", name="turret", type="cylinder", size=[TURRET_RADIUS, TURRET_HEIGHT / 2], pos=[0, 0, TURRET_HEIGHT / 2],
                    mass=0.1 * self.body.mass, rgba=[0.3, 0.3, 0.8, 1])
-        turret.add("site", name="gripper", pos=[TURRET_RADIUS, 0, TURRET_HEIGHT / 2], size=[0.005], rgba=[1, 1, 0, 1])
+        # the attachment gripper: a jaw ahead of the ring that reaches another marXbot's ring
+        # before the bodies touch; the `gripper` actuator makes it grip (MuJoCo adhesion)
+        gripper = turret.add("body", name="gripper", pos=[TURRET_RADIUS + GRIPPER_REACH / 2, 0, TURRET_HEIGHT / 2])
+        gripper.add("geom", name="gripper", type="box", size=[GRIPPER_REACH / 2, 0.015, 0.008], mass=0.01 * self.body.mass,
+                    rgba=[0.9, 0.8, 0.1, 1])
+        gripper.add("site", name="gripper", pos=[GRIPPER_REACH / 2, 0, 0], size=[0.005], rgba=[1, 1, 0, 1])
         # the camera sits on the mast, above the turret: it does not turn with it
         root.find("site", "camera").pos = [0, 0, self.body.camera_height]
         return root
