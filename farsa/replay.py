@@ -19,6 +19,7 @@ generation, trial and fitness.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import pathlib
@@ -75,8 +76,13 @@ def record_trial(experiment, genome, trials: dict, trial: int = 0, controller=No
         raise FarsaError(f"no trial {trial}: this trial set has trials 0..{count - 1}")
     one = {key: np.asarray(value)[trial:trial + 1] for key, value in trials.items()}
     recorder = _Recorder(experiment)
-    fitness, _, details = experiment.evaluate(None if controller else np.atleast_2d(genome), one, controller=controller,
-                                              observer=recorder)
+    population_engine = experiment.engine
+    experiment.engine = copy.copy(population_engine)  # a batch of one beside the population's, which stays allocated
+    try:
+        fitness, _, details = experiment.evaluate(None if controller else np.atleast_2d(genome), one,
+                                                  controller=controller, observer=recorder)
+    finally:
+        experiment.engine = population_engine
     steps, qpos, mocap, sensors, hidden, motors = (np.array(column) for column in zip(*recorder.rows))
     network = experiment.network
     return Trajectory(
