@@ -207,12 +207,23 @@ def test_the_marxbot_gripper_holds_another_robot(grip):
         return out
 
     positions = []
-    _, per_trial, _ = exp.evaluate(None, trials, controller=push_then_pull)
+    drive_log = []
+
+    def logged(step, inputs):
+        drive_log.append(inputs[:, columns(exp, "traction")].copy())
+        return push_then_pull(step, inputs)
+
+    _, per_trial, _ = exp.evaluate(None, trials, controller=logged)
     pulled = positions[0] - exp.engine.qpos[0, exp.task.root_adr[1]]  # how far robot 1 came back with robot 0
+    traction = np.array(drive_log)[45]  # 1.5 s into backing off: (robots, forward/left)
     if grip:
         assert pulled > 0.2 and per_trial[0, 0] > 0.3  # robot 0 held it for most of the trial
+        # robot 1's stopped wheels resist the drag backwards: they push its body forward
+        assert traction[1, 0] > 0.8 and traction[0, 0] < 0.3
     else:
         assert abs(pulled) < 0.01 and per_trial[0, 0] == 0.0
+        assert abs(traction[1, 0] - 0.5) < 0.01  # standing free
+    assert np.all(np.abs(traction[:, 1] - 0.5) < 0.05)  # nothing pulls sideways
 
 
 def test_an_icub_task_on_a_wheeled_robot_says_what_the_robot_lacks():

@@ -19,6 +19,7 @@ sensors:
     saturation: 0.01
     rays: 1
   - {name: linear_camera, sectors: 8, fov: 360.0, range: 1.5}   # the others, in their body colour
+  - {name: traction, max_force: 5.0}   # pushed, pulled or held by another robot
 actuators:
   - {name: wheels, max_speed: 0.3, torque: 0.5}
   - {name: gripper, force: 20.0}
