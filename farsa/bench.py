@@ -90,6 +90,7 @@ def _loop_rate(experiment, steps: int) -> float:
     w1 = rng.uniform(-5, 5, (network.n_in, max(network.n_hidden, 1)))
     w2 = rng.uniform(-5, 5, (max(network.n_hidden, 1), network.n_out))
     actuated = experiment.model.jnt_qposadr[experiment.model.actuator_trnid[:, 0]]
+    start = experiment.qpos0[actuated]
     substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
     site = experiment.model.nsite - 1
 
@@ -101,7 +102,8 @@ def _loop_rate(experiment, steps: int) -> float:
             inputs = np.resize(physics.data.site_xpos[site], network.n_in)
             hidden = 1 / (1 + np.exp(-(inputs @ w1)))
             motors = 1 / (1 + np.exp(-(hidden @ w2)))
-            physics.data.ctrl[:] = physics.data.qpos[actuated] + 0.01 * (np.resize(motors, len(actuated)) - 0.5)
+            # small moves about the start (servos: its angles; wheels: standing still)
+            physics.data.ctrl[:] = start + 0.01 * (np.resize(motors, len(actuated)) - 0.5)
             physics.step(nstep=substeps)
 
     return steps / _measure(run, 2)
