@@ -1,14 +1,6 @@
 """Engines: what advances a batch of simulations by one control step."""
 
-import os
-
 import numpy as np
-
-# numba's OpenMP threads sleep between kernels instead of spinning: on a shared machine
-# spinning threads fight for the cores, and a 2-thread kinematic2d run measured 2x slower
-# (35,000x vs 69,000x real time, Khepera discrimination, 2 cores under load). Set before
-# any kernel runs; a value already in the environment wins.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def running(ids, failed: np.ndarray):
