@@ -26,7 +26,7 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: cmaes, reach_grasp, steady_state"),
         ("task.encodings.unsteady.sensors.0.name=sonar",
          "unknown sensor 'sonar'; available: ground, image_offset, infrared, joint_position, linear_camera, "
-         "relative_position, signal_receiver, touch, wheel_speed"),
+         "relative_position, signal_receiver, touch, traction, wheel_speed"),
         ("network.neuron=spiking", "unknown neuron 'spiking'; available: leaky_integrator, logistic, threshold"),
         ("task.encodings.unsteady.actuators.0.joints=[torso_yaw,l_wrist_twist]",
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),

@@ -188,7 +188,7 @@ def test_kinematic2d_stops_robots_at_walls_and_each_other():
 def test_kinematic2d_refuses_what_it_cannot_run():
     with pytest.raises(FarsaError, match="engine=kinematic2d moves mobile robots"):
         farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "engine=kinematic2d"]))
-    with pytest.raises(FarsaError, match="engine=kinematic2d emulates rangefinder sensors only; grip_0_1, grip_1_0 need engine=dynamic"):
+    with pytest.raises(FarsaError, match="engine=kinematic2d emulates rangefinder sensors only; .*traction_left_wheel.*grip_0_1, grip_1_0 need engine=dynamic"):
         farsa.compile(farsa.compose(["+robot=marxbot", "+task=assembly", "engine=kinematic2d"]))
 
 
