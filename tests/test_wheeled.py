@@ -275,13 +275,16 @@ def test_evolved_marxbots_aggregate():
     assert report["mean_final_spread_m"] < 0.35 * report["mean_start_spread_m"], report
 
 
+COMMANDS = {**EXAMPLES, "marxbot-assembly": ["+robot=marxbot", "+task=assembly"]}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("robot", EXAMPLES)
-def test_each_example_evolves_from_the_command_line(robot, tmp_path):
-    out = run_farsa(EXAMPLES[robot] + ["algorithm.generations=5", f"hydra.run.dir={tmp_path}"], cwd=ROOT)
+@pytest.mark.parametrize("example", COMMANDS)
+def test_each_example_evolves_from_the_command_line(example, tmp_path):
+    out = run_farsa(COMMANDS[example] + ["algorithm.generations=5", f"hydra.run.dir={tmp_path}"], cwd=ROOT)
     assert out.returncode == 0, out.stderr[-2000:]
-    exp_run = farsa.compile(farsa.compose(EXAMPLES[robot]))
-    assert (tmp_path / "run.mcap").exists() and exp_run.num_parameters > 0
+    assert (tmp_path / "run.mcap").exists() and (tmp_path / "checkpoint.npz").exists()
+    assert "post-evaluation: fitness" in out.stderr + out.stdout
 
 
 def test_compile_prints_a_wheeled_experiment(tmp_path):
@@ -289,3 +292,14 @@ def test_compile_prints_a_wheeled_experiment(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     for expected in ["robot     khepera", "kinematic2d", "infrared", "size 8", "wheels", "free parameters: 46"]:
         assert expected in out.stdout, expected
+
+
+def test_kinematic2d_is_bit_identical_at_any_thread_count():
+    results = []
+    for threads in (1, 2):
+        exp = farsa.compile(farsa.compose(EXAMPLES["epuck"] + ["task.trials=3", "task.duration_s=5", f"engine.threads={threads}"]))
+        params = np.random.default_rng(0).uniform(-5, 5, (4, exp.num_parameters))
+        per_trial = exp.evaluate(params, exp.task.training_trials(np.random.default_rng(1)))[1]
+        results.append((per_trial, exp.engine.qpos.copy()))
+    assert np.array_equal(results[0][0], results[1][0]) and results[0][0].any()
+    assert np.array_equal(results[0][1], results[1][1])
