@@ -116,7 +116,9 @@ class Experiment:
             [f"{a.name}:{label}" for a in self.actuators for label in a.labels],
             tags,
         )
-        self.num_parameters = self.network.num_parameters
+        # heterogeneous groups: each robot of a world has its own network, the genome holds them end to end
+        self.networks_per_genome = self.robot_count if getattr(self.task.cfg, "heterogeneous", False) else 1
+        self.num_parameters = self.network.num_parameters * self.networks_per_genome
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
         self.algorithm_cls.validate(self.algorithm_cfg)
         self.task.bind(self)
@@ -246,8 +248,11 @@ class Experiment:
         engine.forward()
         for device in self.devices:
             device.reset(engine)
-        if controller is None:
+        group = self.networks_per_genome
+        if controller is None and group == 1:
             self.network.load(params, count * self.robot_count)  # every robot of a world: its individual's clone
+        elif controller is None:  # network p*N + r is robot r of individual p, run on its `count` worlds
+            self.network.load(params.reshape(individuals * group, -1), count)
         inputs = self._inputs
         settling = Settling(self, engine)
         active = None  # the simulations still running; None: all
@@ -257,7 +262,14 @@ class Experiment:
         for step in range(self.task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
                 sensor.read(engine, inputs[:, sl])
-            outputs = self.network.step(inputs) if controller is None else controller(step, inputs)
+            if controller is not None:
+                outputs = controller(step, inputs)
+            elif group == 1:
+                outputs = self.network.step(inputs)
+            else:  # rows (individual, world, robot) -> (individual, robot, world) and back
+                by_robot = inputs.reshape(individuals, count, group, -1).transpose(0, 2, 1, 3)
+                outputs = self.network.step(by_robot.reshape(rows, -1)).reshape(individuals, group, count, -1) \
+                    .transpose(0, 2, 1, 3).reshape(rows, -1)
             for actuator, sl in zip(self.actuators, self.actuator_slices):
                 actuator.write(engine, outputs[:, sl])
             engine.step(active)

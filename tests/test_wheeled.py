@@ -149,6 +149,45 @@ def test_two_robots_see_each_other():
             assert signal[0] > 0.8 and signal[1:].max() == 0.0  # sector 0 is ahead
 
 
+def test_light_sensors_face_the_lamp_and_brighten_as_it_nears():
+    light = {"name": "light", "sites": ["ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7"], "half_distance": 0.3}
+    readings = []
+    for x in (-1.0, -0.5, 0.0):  # the Khepera faces +x, toward a lamp at (0.5, 0)
+        exp = experiment("khepera", "task.lamps=[[0.5, 0.0, 0.05]]", extra_sensors=[light])
+        seen = drive(exp, place(exp, [[x, 0.0, 0.0]]), [0.5, 0.5], steps=1)
+        readings.append(seen[0, 0, columns(exp, "light")])
+    front, back = [exp.sensors[-1].labels.index(s) for s in ("ir2", "ir7")]  # ir2: front left, ir7: back left
+    assert readings[0][front] < readings[1][front] < readings[2][front]
+    assert all(r[back] == 0.0 for r in readings)  # it faces away from the lamp
+    with pytest.raises(FarsaError, match="no lamps"):
+        experiment("khepera", extra_sensors=[light])
+
+
+def test_heterogeneous_robots_each_have_their_own_network():
+    clones = experiment("marxbot", "task.robots=2")
+    mixed = experiment("marxbot", "task.robots=2", "task.heterogeneous=true")
+    assert mixed.num_parameters == 2 * clones.num_parameters
+    trials = place(mixed, [[-0.5, 0.0, 0.0], [0.5, 0.0, np.pi]])
+    k = clones.num_parameters
+    one = np.random.default_rng(4).uniform(-5, 5, k)
+    other = np.random.default_rng(5).uniform(-5, 5, k)
+    both_same = mixed.evaluate(np.concatenate([one, one])[None], trials)[0]
+    assert both_same == pytest.approx(clones.evaluate(one[None], trials)[0], abs=1e-12)  # two copies of one = clones
+    # robot r's motors come from network r: on the first step (same sensors), changing robot 1's
+    # network changes robot 1's commands only
+    first = {}
+
+    def first_commands(step, engine, inputs, outputs):
+        if step == 0:
+            first["outputs"] = outputs.copy()
+
+    commands = []
+    for genome in (np.concatenate([one, other]), np.concatenate([one, one])):
+        mixed.evaluate(genome[None], trials, observer=first_commands)
+        commands.append(first["outputs"])
+    assert np.array_equal(commands[0][0], commands[1][0]) and not np.allclose(commands[0][1], commands[1][1])
+
+
 def test_ground_sensors_see_the_dark_nest():
     for engine in ("dynamic", "kinematic2d"):
         exp = experiment("marxbot", f"engine={engine}", "task.robots=2")

@@ -27,6 +27,8 @@ class ArenaTaskConfig(ComponentConfig):
     trials: int = 8
     post_evaluation_trials: int = 20
     robots: int = 1  # robots per world, each with the same network (clones of one genome)
+    heterogeneous: bool = False  # true: each robot of a world has its own network (the genome holds N)
+    lamps: List[List[float]] = dataclasses.field(default_factory=list)  # [x, y, z] of each lamp (light sensors)
     arena_side: float = 0.6  # m, inside the walls
     wall_height: float = 0.05
     wall_thickness: float = 0.01
@@ -47,6 +49,8 @@ class ArenaTask(Component):
         for key in ("control_hz", "duration_s", "trials", "post_evaluation_trials", "arena_side"):
             require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
         require(cfg.robots >= 1, "task.robots", "1 or more", cfg.robots)
+        for lamp in cfg.lamps:
+            require(len(lamp) == 3, "task.lamps", "a list of [x, y, z]", list(lamp))
         self.trial_steps = int(round(cfg.duration_s * cfg.control_hz))
         self.half_side, self.margin = float(cfg.arena_side) / 2, float(cfg.collision_margin)  # plain floats for the step loop
 
@@ -71,6 +75,10 @@ class ArenaTask(Component):
                      rgba=[0.5, 0.5, 0.5, 1])
         for name, radius, rgba in self.patch_geoms():  # drawn on the floor: seen by ground sensors, touched by nothing
             body.add("geom", name=name, type="cylinder", size=[radius, 0.0005], pos=[0, 0, 0.0005], rgba=rgba,
+                     contype=0, conaffinity=0)
+        for i, (x, y, z) in enumerate(c.lamps):  # a light, and a bulb to see it by
+            body.add("light", name=f"lamp{i}", pos=[x, y, z], directional=False, diffuse=[0.6, 0.6, 0.5])
+            body.add("geom", name=f"lamp{i}", type="sphere", size=[0.01], pos=[x, y, z], rgba=[1, 1, 0.6, 1],
                      contype=0, conaffinity=0)
         for name, radius, rgba in self.prop_geoms():
             prop = body.add("body", name=name, mocap=True, pos=[0, 0, 0])
