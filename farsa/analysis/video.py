@@ -62,13 +62,15 @@ def frames(model, path, width, height, azimuth, elevation, distance, caption):
     camera.lookat[:] = points.mean(axis=0)
     camera.distance = distance or max(1.0, 3.0 * float(np.ptp(points, axis=0).max()))
     camera.azimuth, camera.elevation = azimuth, elevation
+    options = mujoco.MjvOption()
+    options.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # IR rays would hide small robots
     try:
         for k in range(len(path.time)):
             data.qpos[:] = path.qpos[k]
             if model.nmocap:
                 data.mocap_pos[:] = path.mocap_pos[k]
             mujoco.mj_forward(model, data)
-            render.update_scene(data, camera)
+            render.update_scene(data, camera, options)
             yield overlay(render.render(), caption(k))
     finally:
         render.close()
