@@ -65,3 +65,14 @@ class PlanarSensor(Sensor):
 
     def describe(self) -> dict:
         return super().describe() | {"noise": {"kind": self.noise.kind, "amount": self.noise.amount}}
+
+
+class SiteSensor(PlanarSensor):
+    """A planar sensor with one reading per robot site in `cfg.sites` (IR, ground, light)."""
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.size, self.labels = len(cfg.sites), list(cfg.sites)
+
+    def required_sites(self) -> list[str]:
+        return list(self.cfg.sites)

@@ -16,7 +16,7 @@ import numpy as np
 from farsa.errors import FarsaError
 from farsa.registry import register
 
-from ._planar import PlanarSensor, PlanarSensorConfig
+from ._planar import PlanarSensorConfig, SiteSensor
 
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 
@@ -42,15 +42,8 @@ def floor_patches(model: mujoco.MjModel) -> tuple[float, list]:
 
 
 @register("sensor", "ground")
-class Ground(PlanarSensor):
+class Ground(SiteSensor):
     Config = GroundConfig
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size, self.labels = len(cfg.sites), list(cfg.sites)
-
-    def required_sites(self) -> list[str]:
-        return list(self.cfg.sites)
 
     def bind(self, experiment) -> None:
         super().bind(experiment)

@@ -21,7 +21,7 @@ import numpy as np
 from farsa.errors import require
 from farsa.registry import register
 
-from ._planar import PlanarSensor, PlanarSensorConfig
+from ._planar import PlanarSensorConfig, SiteSensor
 
 
 @dataclasses.dataclass
@@ -69,7 +69,7 @@ def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
 
 
 @register("sensor", "infrared")
-class Infrared(PlanarSensor):
+class Infrared(SiteSensor):
     Config = InfraredConfig
     fields = ("sensordata",)
 
@@ -77,11 +77,7 @@ class Infrared(PlanarSensor):
         super().__init__(cfg)
         require(cfg.range > cfg.saturation >= 0, f"sensor {self.name}: range", "above saturation (>= 0)", cfg.range)
         require(cfg.rays >= 1, f"sensor {self.name}: rays", "at least 1", cfg.rays)
-        self.size, self.labels = len(cfg.sites), list(cfg.sites)
         self.curve = (float(cfg.range), float(cfg.saturation), float(cfg.offset))
-
-    def required_sites(self) -> list[str]:
-        return list(self.cfg.sites)
 
     def _ray_name(self, site: str, ray: int) -> str:
         return f"{self.name}_{site}_{ray}"

@@ -22,7 +22,7 @@ import numpy as np
 from farsa.errors import FarsaError, require
 from farsa.registry import register
 
-from ._planar import PlanarSensor, PlanarSensorConfig, poses
+from ._planar import PlanarSensorConfig, SiteSensor, poses
 
 
 @dataclasses.dataclass
@@ -50,16 +50,12 @@ def sensor_frames(experiment, sites: list[str]) -> tuple[np.ndarray, np.ndarray]
 
 
 @register("sensor", "light")
-class Light(PlanarSensor):
+class Light(SiteSensor):
     Config = LightConfig
 
     def __init__(self, cfg):
         super().__init__(cfg)
         require(cfg.half_distance > 0, f"sensor {self.name}: half_distance", "positive", cfg.half_distance)
-        self.size, self.labels = len(cfg.sites), list(cfg.sites)
-
-    def required_sites(self) -> list[str]:
-        return list(self.cfg.sites)
 
     def bind(self, experiment) -> None:
         super().bind(experiment)
