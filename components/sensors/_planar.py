@@ -7,6 +7,7 @@ free joint (x, y and the yaw of a robot that stays flat), the same on every engi
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 import zlib
 
@@ -60,8 +61,9 @@ class PlanarSensor(Sensor):
         self.noise.apply(out)
         self.last = out
 
+    @abc.abstractmethod
     def measure(self, sim, out: np.ndarray) -> None:
-        raise NotImplementedError
+        """Fill out (nsim, N robots, size) with this sensor's readings, before noise."""
 
     def describe(self) -> dict:
         return super().describe() | {"noise": {"kind": self.noise.kind, "amount": self.noise.amount}}
