@@ -59,7 +59,7 @@ def run(args) -> list:
     ax.bar(range(len(names)), drop, color=colors)
     ax.set_xticks(range(len(names)), names, rotation=90, fontsize=7)
     ax.axhline(0, color="k", linewidth=0.8)
-    ax.set_ylabel("post-evaluation fitness drop")
+    ax.set_ylabel("fitness drop (baseline - lesioned;\n< 0: the lesion helps)")
     ax.set_title(f"single-neuron lesions (baseline fitness {baseline['fitness']:.4g})")
     ax.grid(axis="y", alpha=0.3)
     png = save(fig, output_path(args.out, pathlib.Path(args.run), "lesions.png"))
