@@ -31,6 +31,7 @@ SHIPPED = {
     "aggregation": ["+robot=marxbot", "+task=aggregation", *WHEELED],
     "aggregation-dynamic": ["+robot=marxbot", "+task=aggregation", *WHEELED, "engine=dynamic"],
     "assembly": ["+robot=marxbot", "+task=assembly", *WHEELED],
+    "phototaxis": ["+robot=khepera", "+task=phototaxis", *WHEELED],
 }
 
 
@@ -64,7 +65,7 @@ def _device_entries(cfg, kind):
 
 def test_every_registered_sensor_and_actuator_is_used_by_a_shipped_config():
     configs = [farsa.compose(SHIPPED[name][:2]) for name in ("reach-steady", "reach_grasp", "discrimination",
-                                                              "obstacle_avoidance", "aggregation", "assembly")]
+                                                              "obstacle_avoidance", "aggregation", "assembly", "phototaxis")]
     used = {kind: {entry.name for cfg in configs for entry in _device_entries(cfg, kind)} for kind in ("sensor", "actuator")}
     unused = {kind: set(registry.available(kind)) - used[kind] for kind in used}
     assert unused == {"sensor": set(), "actuator": set()}

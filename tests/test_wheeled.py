@@ -188,6 +188,13 @@ def test_heterogeneous_robots_each_have_their_own_network():
     assert np.array_equal(commands[0][0], commands[1][0]) and not np.allclose(commands[0][1], commands[1][1])
 
 
+def test_a_short_evolution_goes_to_the_light():
+    cfg = farsa.compose(["+robot=khepera", "+task=phototaxis", "algorithm.generations=8", "engine.threads=1"])
+    result = farsa.compile(cfg).evolve()
+    best = [g["best"] for g in result["history"]]
+    assert max(best[-3:]) > best[0] and result["post_evaluation"]["mean_near_fraction"] > 0.3
+
+
 def test_ground_sensors_see_the_dark_nest():
     for engine in ("dynamic", "kinematic2d"):
         exp = experiment("marxbot", f"engine={engine}", "task.robots=2")
@@ -314,7 +321,8 @@ def test_evolved_marxbots_aggregate():
     assert report["mean_final_spread_m"] < 0.35 * report["mean_start_spread_m"], report
 
 
-COMMANDS = {**EXAMPLES, "marxbot-assembly": ["+robot=marxbot", "+task=assembly"]}
+COMMANDS = {**EXAMPLES, "marxbot-assembly": ["+robot=marxbot", "+task=assembly"],
+            "khepera-phototaxis": ["+robot=khepera", "+task=phototaxis"]}
 
 
 @pytest.mark.slow
