@@ -21,7 +21,7 @@ import numpy as np
 
 from ..component import Component, ComponentConfig
 from ..errors import FarsaError, require
-from . import running
+from . import allocate_state, running
 from ..registry import register
 
 
@@ -66,18 +66,9 @@ class KinematicEngine(Component):
         if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
             return
         self.check(model, fields)
-        self.model, self.nsim = model, nsim
-        self.qpos = np.tile(model.qpos0, (nsim, 1))
-        self.qvel = np.zeros((nsim, model.nv))
-        self.ctrl = np.zeros((nsim, model.nu))
-        mocap_bodies = np.flatnonzero(model.body_mocapid >= 0)
-        mocap_bodies = mocap_bodies[np.argsort(model.body_mocapid[mocap_bodies])]
-        self.mocap_pos = np.tile(model.body_pos[mocap_bodies], (nsim, 1, 1))
+        allocate_state(self, model, nsim)
         self.xpos = np.zeros((nsim, model.nbody, 3))
         self.xmat = np.tile(np.eye(3), (nsim, model.nbody, 1, 1))
-        self.site_xpos = np.zeros((nsim, model.nsite, 3))
-        self.failed = np.zeros(nsim, dtype=bool)
-        self._all = np.ones(nsim, dtype=np.bool_)
         self.servo_qpos = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         self.servo_dof = model.jnt_dofadr[model.actuator_trnid[:, 0]]
         parent = model.body_parentid.astype(np.int64)

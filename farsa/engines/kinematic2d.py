@@ -25,7 +25,7 @@ import numpy as np
 from ..component import Component, ComponentConfig
 from ..errors import FarsaError, require
 from ..registry import register
-from . import running
+from . import allocate_state, running
 
 
 @dataclasses.dataclass
@@ -120,18 +120,9 @@ class Kinematic2dEngine(Component):
         if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
             return
         layout = self._layout(model, fields)
-        self.model, self.nsim = model, nsim
+        allocate_state(self, model, nsim)
         robots, data, root_of = layout["robots"], layout["data"], layout["root_of"]
-        self.qpos = np.tile(model.qpos0, (nsim, 1))
-        self.qvel = np.zeros((nsim, model.nv))
-        self.ctrl = np.zeros((nsim, model.nu))
-        mocap_bodies = np.flatnonzero(model.body_mocapid >= 0)
-        mocap_bodies = mocap_bodies[np.argsort(model.body_mocapid[mocap_bodies])]
-        self.mocap_pos = np.tile(model.body_pos[mocap_bodies], (nsim, 1, 1))
-        self.site_xpos = np.zeros((nsim, model.nsite, 3))
         self.sensordata = np.zeros((nsim, model.nsensordata))
-        self.failed = np.zeros(nsim, dtype=bool)
-        self._all = np.ones(nsim, dtype=np.bool_)
         # robots: qpos adr, dof adr, (ctrl, qpos, dof) of each wheel; wheel radius, base, body radius, z range
         ints = np.array([[r["qpos"], r["dof"], *r["left"], *r["right"]] for r in robots], dtype=np.int64)
         floats = np.array([[r["wheel_radius"], r["wheel_base"], r["radius"], *r["z"]] for r in robots])
