@@ -18,7 +18,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from . import registry, schema
-from .config import compose, first_of_sweeps
+from .config import compose, first_of_sweeps, with_preset
 from .errors import FarsaError
 from .evolution import Interrupted
 from .sweep_report import FAILED_JOBS, MARKER
@@ -30,10 +30,10 @@ _FLAGS_WITH_VALUE = {"--cfg", "-c", "--package", "-p", "--config-path", "-cp", "
                      "--config-dir", "-cd", "--info", "-i", "--experimental-rerun"}
 
 
-def _user_overrides(argv: list[str]) -> list[str] | None:
-    """The overrides in argv, or None when Hydra is asked for help or info only."""
-    overrides, skip = [], False
-    for arg in argv:
+def _override_positions(argv: list[str]) -> list[int] | None:
+    """Where the overrides are in argv, or None when Hydra is asked for help or info only."""
+    positions, skip = [], False
+    for i, arg in enumerate(argv):
         if skip:
             skip = False
             continue
@@ -42,8 +42,21 @@ def _user_overrides(argv: list[str]) -> list[str] | None:
         if arg in _FLAGS_WITH_VALUE:
             skip = True
         elif not arg.startswith("-"):
-            overrides.append(arg)
-    return overrides
+            positions.append(i)
+    return positions
+
+
+def _user_overrides(argv: list[str]) -> list[str] | None:
+    """The overrides in argv, or None when Hydra is asked for help or info only."""
+    positions = _override_positions(argv)
+    return None if positions is None else [argv[i] for i in positions]
+
+
+def _argv_with_preset(argv: list[str]) -> list[str]:
+    """argv with +robot=R +task=T replaced by their experiment preset (farsa.config.with_preset)."""
+    positions = _override_positions(argv) or []
+    flags = [arg for i, arg in enumerate(argv) if i not in positions]
+    return flags + with_preset([argv[i] for i in positions])
 
 
 def run(cfg: DictConfig) -> int:
@@ -197,6 +210,7 @@ def main() -> None:
             cfg = compose(first_of_sweeps(overrides))  # fail fast, with one clear line
             if cfg.resume:
                 _check_resume_target(overrides)
+            sys.argv = sys.argv[:1] + _argv_with_preset(argv)
     except FarsaError as err:
         print(f"farsa: error: {err}", file=sys.stderr)
         sys.exit(2)

@@ -43,19 +43,17 @@ def _measure(function, repeats: int) -> float:
 def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, float, np.ndarray]:
     """(control steps per second, simulated seconds per second, the controls applied) of farsa."""
     params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
-    trials = experiment.task.training_trials(np.random.default_rng(1))
+    trials = experiment.training_trials(np.random.default_rng(1))
     experiment.evaluate(params, trials)  # warm up: allocation, JIT
     wall = _measure(lambda: experiment.evaluate(params, trials), repeats)
     nominal = individuals * len(next(iter(trials.values()))) * experiment.task.trial_steps  # early-ended steps count as done
-    recorded, engine_step = [], experiment.engine.step
+    recorded = []
 
-    def recording_step(ids=None):
-        recorded.append(experiment.engine.ctrl.copy())
-        engine_step(ids)
+    def record_controls(step, sim, inputs, outputs):
+        if step >= 0:  # what the actuators wrote for this step
+            recorded.append(sim.ctrl.copy())
 
-    experiment.engine.step = recording_step
-    experiment.evaluate(params, trials)
-    del experiment.engine.step
+    experiment.evaluate(params, trials, observer=record_controls)
     return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1)
 
 
@@ -136,7 +134,7 @@ def run(quick: bool) -> list[dict]:
         for threads in sorted({1, cores}):
             cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
-            nsim = individuals * len(next(iter(experiment.task.training_trials(np.random.default_rng(1)).values())))
+            nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
             steps_per_s, x_real_time, controls = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
             physics = experiment if "dynamic" in case else compile_experiment(compose(cfg_overrides + ["engine=dynamic"]))
             raw = _raw_rate(physics, nsim, threads, 20 if quick else 60, repeats=2)
@@ -158,19 +156,19 @@ def _row(row: dict) -> str:
 
 def grasp_contact_rate(threads: int) -> dict:
     """x real time of 40 simulations holding the ball: the scripted grasp's lifted phase."""
-    from farsa.components.tasks.reach_grasp import scripted_grasp
-
     experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", f"engine.threads={threads}"]))
-    balls = experiment.task.ball_positions(np.random.default_rng(0), 40)
-    timing, step = [], experiment.engine.step
+    trials = {"ball": experiment.task.ball_positions(np.random.default_rng(0), 40)}
+    sim = experiment.engine.start(experiment.model, 40, experiment.fields)  # the bench's own batch: its steps are timed
+    timing, step = [], sim.step
 
     def timed(ids=None):
         started = time.perf_counter()
         step(ids)
         timing.append(time.perf_counter() - started)
 
-    experiment.engine.step = timed
-    _, _, details = experiment.evaluate(None, {"ball": balls}, controller=scripted_grasp(experiment, balls))
+    sim.step = timed
+    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials),
+                                        simulation=sim)
     held = timing[200:300]  # the hand closed round the ball and lifting it
     x_real_time = 40 * len(held) * experiment.control_dt / sum(held)
     return {"case": "reach_grasp-contact", "batch": 40, "threads": threads, "x_real_time": round(x_real_time, 1),

@@ -1,8 +1,10 @@
 """`<run dir>/checkpoint.npz`: everything a run needs to continue, bit for bit.
 
-Arrays are stored as arrays; everything else (RNG states, curriculum, history) as one
-JSON string. Written to a temporary file, fsynced, then os.replace'd, so a kill at any
-moment leaves the previous checkpoint or the new one, never half of one. Read with
+A checkpoint is one nested dict (the algorithm's state, the curriculum, the history, ...)
+stored as it is: every numpy array is an array of the npz, named by its path
+("algorithm/parents"), and the rest is one JSON tree in which each array is a reference
+{"__array__": path}. Written to a temporary file, fsynced, then os.replace'd, so a kill
+at any moment leaves the previous checkpoint or the new one, never half of one. Read with
 allow_pickle=False: opening someone else's checkpoint cannot run code.
 """
 
@@ -17,11 +19,38 @@ import numpy as np
 from .errors import FarsaError
 
 NAME = "checkpoint.npz"
+FORMAT = 2  # 1: before the algorithms' state became an explicit value (farsa 0.1)
+ARRAY = "__array__"
 
 
-def save(run_dir, arrays: dict[str, np.ndarray], meta: dict) -> None:
+def _split(tree, path: str, arrays: dict):
+    if isinstance(tree, np.ndarray):
+        arrays[path] = tree
+        return {ARRAY: path}
+    if isinstance(tree, dict):
+        return {str(k): _split(v, f"{path}/{k}" if path else str(k), arrays) for k, v in tree.items()}
+    if isinstance(tree, (list, tuple)):
+        return [_split(v, f"{path}/{i}", arrays) for i, v in enumerate(tree)]
+    if isinstance(tree, np.generic):
+        return tree.item()
+    return tree
+
+
+def _join(tree, arrays: dict):
+    if isinstance(tree, dict):
+        if set(tree) == {ARRAY}:
+            return arrays[tree[ARRAY]]
+        return {k: _join(v, arrays) for k, v in tree.items()}
+    if isinstance(tree, list):
+        return [_join(v, arrays) for v in tree]
+    return tree
+
+
+def save(run_dir, state: dict) -> None:
     path = pathlib.Path(run_dir) / NAME
     tmp = path.with_name(f".{NAME}.{os.getpid()}.tmp")
+    arrays: dict[str, np.ndarray] = {}
+    meta = _split({"format": FORMAT} | state, "", arrays)
     with open(tmp, "wb") as stream:
         np.savez(stream, __meta__=np.array(json.dumps(meta)), **arrays)
         stream.flush()
@@ -29,7 +58,7 @@ def save(run_dir, arrays: dict[str, np.ndarray], meta: dict) -> None:
     os.replace(tmp, path)
 
 
-def load(run_dir) -> tuple[dict[str, np.ndarray], dict]:
+def load(run_dir) -> dict:
     path = pathlib.Path(run_dir) / NAME
     if not path.is_file():
         raise FarsaError(f"nothing to resume in {run_dir}: it has no {NAME} (was the run started there?)")
@@ -39,4 +68,7 @@ def load(run_dir) -> tuple[dict[str, np.ndarray], dict]:
             meta = json.loads(str(stored["__meta__"]))
     except (ValueError, OSError, KeyError) as err:
         raise FarsaError(f"{path} is unreadable ({err}); it cannot be resumed") from None
-    return arrays, meta
+    if meta.get("format") != FORMAT:
+        raise FarsaError(f"{path} is a checkpoint of an older farsa (format {meta.get('format', 1)}, this one reads {FORMAT}); "
+                         f"start the run again")
+    return _join(meta, arrays)

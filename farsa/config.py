@@ -20,6 +20,7 @@ from .errors import ConfigKeyError, FarsaError, closest
 
 CONFIG_MODULE = "farsa.conf"
 CONFIG_NAME = "config"
+PRESET_GROUP = "experiment"  # conf/experiment/<robot>_<task>.yaml: a robot and a task wired together
 
 
 def groups() -> dict[str, list[str]]:
@@ -30,6 +31,48 @@ def groups() -> dict[str, list[str]]:
         if entry.is_dir() and not entry.name.startswith(("_", ".")):
             found[entry.name] = sorted(p.name[:-5] for p in entry.iterdir() if p.name.endswith(".yaml"))
     return found
+
+
+def preset_name(robot: str, task: str) -> str:
+    return f"{robot}_{task}"
+
+
+def robots_for(task: str, known: dict[str, list[str]]) -> list[str]:
+    """The robots that `task` has an experiment preset for."""
+    return [r for r in known.get("robot", []) if preset_name(r, task) in known.get(PRESET_GROUP, [])]
+
+
+def with_preset(overrides: list[str]) -> list[str]:
+    """+robot=R +task=T (sweeps too) become their experiment preset(s), +experiment=R_T.
+
+    A preset (conf/experiment/R_T.yaml) selects the robot and the task, wires the task to
+    the robot (joint, site and device names) and sets the experiment's defaults (engine,
+    network, algorithm). Anything else given on the command line still wins.
+    """
+    known = groups()
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
+    chosen, kept = {}, []
+    for line, override in zip(overrides, parsed):
+        key = override.get_key_element().lstrip("+~")
+        if key in ("robot", "task") and not line.startswith("~"):
+            values = list(override.sweep_string_iterator()) if override.is_sweep_override() else [override.value()]
+            chosen[key] = [str(v) for v in values]
+        else:
+            kept.append(line)
+    if PRESET_GROUP in {o.get_key_element().lstrip("+~") for o in parsed} or not {"robot", "task"} <= chosen.keys():
+        return list(overrides)  # an explicit preset, or a robot or task missing (check() names it)
+    names = []
+    for task in chosen["task"]:
+        for robot in chosen["robot"]:
+            if preset_name(robot, task) not in known.get(PRESET_GROUP, []):
+                supported = robots_for(task, known)
+                if task not in known.get("task", []) or robot not in known.get("robot", []):
+                    return list(overrides)  # an unknown name: _check_group_choices says which
+                raise ConfigKeyError(
+                    f"task '{task}' has no preset for robot '{robot}'; it runs on: {', '.join(supported) or 'no robot yet'} "
+                    f"(add conf/{PRESET_GROUP}/{preset_name(robot, task)}.yaml to wire it to {robot})")
+            names.append(preset_name(robot, task))
+    return kept + [f"+{PRESET_GROUP}={','.join(names)}"]
 
 
 def first_of_sweeps(overrides: Iterable[str]) -> list[str]:
@@ -84,6 +127,7 @@ def compose(overrides: list[str] | None = None, validate: bool = True) -> DictCo
     known = groups()
     user = [o for o in overrides if not o.lstrip("+~").startswith("hydra")]
     _check_group_choices(user, known)
+    user = with_preset(user)
     group_lines = [o for o in user if o.lstrip("+~").partition("=")[0] in known]
     if GlobalHydra.instance().is_initialized():
         GlobalHydra.instance().clear()

@@ -64,18 +64,23 @@ def _log_path(run_dir: pathlib.Path) -> pathlib.Path:
 
 
 def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, resume: bool = False) -> dict:
-    """Evolve for algorithm.generations, logging and checkpointing into run_dir if given."""
+    """Evolve for algorithm.generations, logging and checkpointing into run_dir if given.
+
+    The loop carries two explicit values: the algorithm's state and the task's curriculum;
+    a checkpoint stores both as they are, so a resume continues bit for bit.
+    """
     cfg = experiment.cfg
     seed = int(cfg.seed)
-    algorithm = experiment.make_algorithm(np.random.SeedSequence(seed, spawn_key=(ALGORITHM_STREAM,)))
+    algorithm = experiment.make_algorithm()
+    state = algorithm.init(np.random.SeedSequence(seed, spawn_key=(ALGORITHM_STREAM,)))
+    curriculum = experiment.task.initial_curriculum()
     generations = int(experiment.algorithm_cfg.generations)
     history, start = [], 0
     run_dir = pathlib.Path(run_dir) if run_dir is not None else None
     if resume:
-        arrays, meta = checkpoint.load(run_dir)
-        algorithm.restore(arrays, meta["algorithm"])
-        experiment.task.restore_curriculum(meta["task"])
-        history, start = meta["history"], meta["generation"] + 1
+        stored = checkpoint.load(run_dir)
+        state, curriculum, history = stored["algorithm"], stored["curriculum"], stored["history"]
+        start = stored["generation"] + 1
         log.info("resuming %s at generation %d", run_dir, start + 1)
     runlog = replays = None
     if run_dir is not None:
@@ -89,21 +94,20 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
             log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,
                      experiment.algorithm_cfg.name, experiment.task.name)
             for generation in range(start, generations):
-                stats = _generation(experiment, algorithm, seed, generation, runlog, replays)
+                state, curriculum, stats = _generation(experiment, algorithm, state, curriculum, seed, generation, runlog, replays)
                 history.append(stats)
                 if run_dir is not None:
-                    arrays, algorithm_meta = algorithm.state()
-                    checkpoint.save(run_dir, arrays, {"generation": generation, "algorithm": algorithm_meta,
-                                                      "task": experiment.task.curriculum_state(), "history": history,
-                                                      "config": resolved_yaml(cfg)})
-                curriculum = " ".join(f"{k} {v:.4g}" for k, v in experiment.task.curriculum_state().items())
-                progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], curriculum)
+                    checkpoint.save(run_dir, {"generation": generation, "algorithm": state, "curriculum": curriculum,
+                                              "history": history, "config": resolved_yaml(cfg)})
+                shown = " ".join(f"{k} {v:.4g}" for k, v in curriculum.items())
+                progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], shown)
                 if received:
                     log.warning("stopping after generation %d: %s", generation + 1, signal.Signals(received[0]).name)
                     raise Interrupted(received[0])
-        result = {"history": history, "best_params": algorithm.best_params, "best_fitness": algorithm.best_fitness}
+        result = {"history": history, "best_params": state["best_params"], "best_fitness": state["best_fitness"],
+                  "curriculum": curriculum}
         if post_evaluate:
-            report = experiment.post_evaluate(algorithm.best_params)
+            report = experiment.post_evaluate(state["best_params"], curriculum=curriculum)
             result["post_evaluation"] = report
             log.info("post-evaluation: %s", summary(report))
             if runlog:
@@ -114,16 +118,17 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
     return result
 
 
-def _generation(experiment, algorithm, seed: int, generation: int, runlog, replays=None) -> dict:
+def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int, generation: int, runlog, replays=None):
+    """One generation: (the algorithm's next state, the next curriculum, the generation's record)."""
     started = time.perf_counter()
-    params = algorithm.ask()
-    trials = experiment.task.training_trials(trial_rng(seed, generation))
-    fitness, per_trial, details = experiment.evaluate(params, trials)
-    algorithm.tell(fitness)
+    params, state = algorithm.ask(state)
+    trials = experiment.training_trials(trial_rng(seed, generation), curriculum)
+    fitness, per_trial, details = experiment.evaluate(params, trials, curriculum=curriculum)
+    state = algorithm.tell(state, fitness)
     wall_s = time.perf_counter() - started
-    if replays is not None:  # before the curriculum moves on: the replay scores as the generation did
-        replays.after_tell(generation, algorithm, trials)
-    experiment.task.end_generation(fitness, per_trial, details)
+    if replays is not None:  # at the generation's curriculum: the replay scores as the generation did
+        replays.after_tell(generation, state["best_params"], state["best_fitness"], trials, curriculum)
+    curriculum = experiment.task.next_curriculum(curriculum, fitness, per_trial, details)
     stats = {
         "generation": generation,
         "best": float(fitness.max()),
@@ -134,17 +139,17 @@ def _generation(experiment, algorithm, seed: int, generation: int, runlog, repla
         "trials_per_individual": int(per_trial.shape[1]),
         "unstable_trials": int(details["unstable"].sum()),
         "wall_s": round(wall_s, 4),
-    } | experiment.task.curriculum_state()
+    } | curriculum
     if runlog:
         champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
         runlog.write("/farsa/generation", stats)
         runlog.write("/farsa/best", {
-            "generation": generation, "fitness": algorithm.best_fitness, "genome": algorithm.best_params.tolist(),
+            "generation": generation, "fitness": state["best_fitness"], "genome": np.asarray(state["best_params"]).tolist(),
             "trials": {"fitness": per_trial[champion].round(6).tolist()}
             | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()},
         })
         runlog.flush()
-    return stats
+    return state, curriculum, stats
 
 
 def summary(report: dict) -> str:

@@ -26,6 +26,11 @@ def register(kind: str, name: str):
         raise ValueError(f"unknown component kind '{kind}'; kinds: {', '.join(KINDS)}")
 
     def decorate(cls):
+        from .interfaces import BASES
+
+        if not issubclass(cls, BASES[kind]):
+            raise TypeError(f"{kind} '{name}' ({cls.__module__}.{cls.__qualname__}) must derive from "
+                            f"farsa.interfaces.{BASES[kind].__name__}")
         cls.kind, cls.name = kind, name
         _components[kind][name] = cls
         return cls

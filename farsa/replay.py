@@ -19,7 +19,6 @@ generation, trial and fitness.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import json
 import pathlib
@@ -53,36 +52,28 @@ class Trajectory:
 class _Recorder:
     """An Experiment.evaluate observer that copies simulation `sim` of the batch each step."""
 
-    def __init__(self, experiment, sim: int = 0):
-        self.network, self.sim = experiment.network, sim
+    def __init__(self, experiment, scripted: bool, sim: int = 0):
+        self.network, self.scripted, self.sim = experiment.network, scripted, sim  # scripted: no network, no hidden state
         self.rows = []
 
-    def __call__(self, step, engine, inputs, outputs):
-        hidden = getattr(self.network, "hidden", None)
-        if hidden is not None and hidden.size:
-            t = hidden.shape[1]
-            hidden = hidden[self.sim // t, self.sim % t]
-        else:
-            hidden = np.zeros(0)
+    def __call__(self, step, sim, inputs, outputs):
+        hidden = np.zeros(0) if self.scripted else self.network.hidden_state(self.sim)
         motors = np.zeros(self.network.n_out) if outputs is None else outputs[self.sim]
-        self.rows.append((step, engine.qpos[self.sim].copy(), np.array(engine.mocap_pos[self.sim]),
+        self.rows.append((step, sim.qpos[self.sim].copy(), np.array(sim.mocap_pos[self.sim]),
                           inputs[self.sim].copy(), np.array(hidden, dtype=float), np.array(motors, dtype=float)))
 
 
-def record_trial(experiment, genome, trials: dict, trial: int = 0, controller=None, info: dict | None = None) -> Trajectory:
-    """Run `genome` (or a scripted controller) on trial `trial` of `trials` and keep every step."""
+def record_trial(experiment, genome, trials: dict, trial: int = 0, controller=None, info: dict | None = None,
+                 curriculum: dict | None = None) -> Trajectory:
+    """Run `genome` (or a scripted controller) on trial `trial` of `trials`, drawn at `curriculum`, and keep every step."""
     count = len(next(iter(trials.values())))
     if not 0 <= trial < count:
         raise FarsaError(f"no trial {trial}: this trial set has trials 0..{count - 1}")
     one = {key: np.asarray(value)[trial:trial + 1] for key, value in trials.items()}
-    recorder = _Recorder(experiment)
-    population_engine = experiment.engine
-    experiment.engine = copy.copy(population_engine)  # a batch of one beside the population's, which stays allocated
-    try:
-        fitness, _, details = experiment.evaluate(None if controller else np.atleast_2d(genome), one,
-                                                  controller=controller, observer=recorder)
-    finally:
-        experiment.engine = population_engine
+    recorder = _Recorder(experiment, scripted=controller is not None)
+    alone = experiment.engine.start(experiment.model, 1, experiment.fields)  # beside the population's batch, which stays
+    fitness, _, details = experiment.evaluate(None if controller else np.atleast_2d(genome), one, controller=controller,
+                                              observer=recorder, curriculum=curriculum, simulation=alone)
     steps, qpos, mocap, sensors, hidden, motors = (np.array(column) for column in zip(*recorder.rows))
     network = experiment.network
     return Trajectory(
@@ -248,10 +239,10 @@ class ReplayPolicy:
         self.dir = pathlib.Path(run_dir) / "replays"
         self.best = -np.inf
 
-    def after_tell(self, generation: int, algorithm, trials: dict) -> pathlib.Path | None:
-        """Called after the algorithm has seen the generation, before the curriculum moves on."""
-        improved = algorithm.best_fitness > self.best
-        self.best = max(self.best, algorithm.best_fitness)
+    def after_tell(self, generation: int, best_params, best_fitness: float, trials: dict, curriculum: dict) -> pathlib.Path | None:
+        """Called after the algorithm has seen the generation, with the curriculum its trials were drawn at."""
+        improved = best_fitness > self.best
+        self.best = max(self.best, best_fitness)
         wanted = (self.cfg.on_improvement and improved) or (self.cfg.at_end and generation == self.last) \
             or (self.cfg.every > 0 and (generation + 1) % self.cfg.every == 0)
         if not wanted:
@@ -259,8 +250,8 @@ class ReplayPolicy:
         count = len(next(iter(trials.values())))
         trial = min(self.cfg.trial, count - 1)
         path = replay_path(self.dir.parent, generation, trial)
-        trajectory = record_trial(self.experiment, algorithm.best_params, trials, trial,
-                                  info={"generation": generation, "genome_fitness": float(algorithm.best_fitness)})
+        trajectory = record_trial(self.experiment, best_params, trials, trial, curriculum=curriculum,
+                                  info={"generation": generation, "genome_fitness": float(best_fitness)})
         return write_replay(path, self.experiment.model, trajectory, self.start_ns)
 
 

@@ -50,19 +50,19 @@ def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None
     return Experiment(cfg)
 
 
-def generation_trials(run: RunRecord, experiment, generation: int) -> dict:
-    """Generation `generation`'s training trials, drawn as the run drew them."""
+def generation_trials(run: RunRecord, experiment, generation: int) -> tuple[dict, dict]:
+    """Generation `generation`'s training trials, drawn as the run drew them, and the curriculum they were drawn at."""
     from .evolution import trial_rng
 
     done = run.generations
     if not len(done) or generation not in set(done["generation"]):
         last = int(done["generation"].iloc[-1]) if len(done) else -1
         raise FarsaError(f"{run.dir} has no generation {generation}; it has 0..{last}")
-    keys = list(experiment.task.curriculum_state())
+    curriculum = experiment.task.initial_curriculum()
     before = done[done["generation"] == generation - 1]
-    if keys and len(before):  # the state the previous generation left (its record is logged after it)
-        experiment.task.restore_curriculum({k: before[k].iloc[0].item() for k in keys if k in before})
-    return experiment.task.training_trials(trial_rng(int(run.config.seed), generation))
+    if curriculum and len(before):  # the curriculum the previous generation left (its record is logged after it)
+        curriculum = {k: before[k].iloc[0].item() for k in curriculum}
+    return experiment.training_trials(trial_rng(int(run.config.seed), generation), curriculum), curriculum
 
 
 def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, experiment=None):
@@ -78,6 +78,6 @@ def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, ex
     if logged.is_file() and experiment is None:
         return read_replay(logged)
     experiment = experiment or rebuild(run)
-    trials = generation_trials(run, experiment, generation)
-    return record_trial(experiment, run.best_genome(generation), trials, trial,
+    trials, curriculum = generation_trials(run, experiment, generation)
+    return record_trial(experiment, run.best_genome(generation), trials, trial, curriculum=curriculum,
                         info={"generation": generation, "source": str(run.dir)})

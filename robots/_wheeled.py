@@ -15,7 +15,7 @@ from typing import List, Optional, Tuple
 import numpy as np
 from dm_control import mjcf
 
-from farsa.component import ComponentConfig, Robot
+from farsa.interfaces import Robot, RobotConfig
 
 WHEEL_JOINTS = ("left_wheel", "right_wheel")
 CHASSIS_GEOM = "chassis"
@@ -41,9 +41,7 @@ class WheeledBody:
 
 
 @dataclasses.dataclass
-class WheeledConfig(ComponentConfig):
-    base_pos: List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
-    posture: dict = dataclasses.field(default_factory=dict)  # a wheeled robot has nothing to weld
+class WheeledConfig(RobotConfig):
     colour: Optional[List[float]] = None  # rgba of the body; null: the robot's own
 
 
@@ -99,6 +97,9 @@ class WheeledRobot(Robot):
 
     def build(self) -> mjcf.RootElement:
         return build_wheeled(self.name, self.body, self.cfg.colour)
+
+    def constants(self) -> dict:
+        return dataclasses.asdict(self.body)
 
     def describe(self) -> dict:
         b = self.body

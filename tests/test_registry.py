@@ -83,7 +83,7 @@ def _plugin(tmp_path, body):
 
 def test_third_party_components_come_through_entry_points(tmp_path):
     out = _plugin(tmp_path, """
-        from farsa.component import Sensor
+        from farsa.interfaces import Sensor
         from farsa.registry import register
 
         @register("sensor", "demo_light")

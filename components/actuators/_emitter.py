@@ -1,7 +1,8 @@
 """What the signalling actuators share: they set a robot's visible state, not its physics.
 
-The values the network sets, (rows, size) in [0, 1], stay in `state` for the sensors of
-the other robots to read (the camera sees LEDs, the signal sensor hears signals).
+The values the network sets, (rows, size) in [0, 1], stay in `state`; each emitter
+declares them as an output for the sensors of the other robots (the camera sees LEDs,
+the signal receiver hears signals).
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.component import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig
 
 
 @dataclasses.dataclass
@@ -24,8 +25,8 @@ class Emitter(Actuator):
         super().__init__(cfg)
         self.size, self.labels = len(cfg.channels), list(cfg.channels)
 
-    def bind(self, experiment) -> None:
-        self.robots = experiment.robot_count
+    def bind(self, world) -> None:
+        self.robots = world.robot_count
 
     def reset(self, sim) -> None:
         self.state = np.zeros((len(sim.qpos), self.robots, self.size))
@@ -33,7 +34,3 @@ class Emitter(Actuator):
     def write(self, sim, command) -> None:
         self.state[:] = command.reshape(-1, self.robots, self.size)
 
-
-def find_emitter(experiment, cls):
-    """The experiment's actuator of type cls, or None."""
-    return next((a for a in experiment.actuators if isinstance(a, cls)), None)

@@ -7,7 +7,7 @@ from typing import Dict, List
 
 import numpy as np
 
-from farsa.component import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig
 
 
 @dataclasses.dataclass
@@ -41,17 +41,17 @@ class JointServo(Actuator):
                 "position", name=f"{self.name}_{joint}", joint=joint, kp=self.cfg.kp, kv=self.cfg.kv
             )
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.ctrl_ids = np.array([model.actuator(experiment.qualified(f"{self.name}_{j}")).id for j in self.cfg.joints])
-        joints = [model.joint(experiment.qualified(j)) for j in self.cfg.joints]
+    def bind(self, world) -> None:
+        model = world.model
+        self.ctrl_ids = np.array([model.actuator(world.qualified(f"{self.name}_{j}")).id for j in self.cfg.joints])
+        joints = [model.joint(world.qualified(j)) for j in self.cfg.joints]
         self.qpos_ids = np.array([j.qposadr[0] for j in joints])
         limits = np.array([j.range for j in joints])
         for i, name in enumerate(self.cfg.joints):
             if name in self.cfg.ranges:
                 limits[i] = np.radians(self.cfg.ranges[name])
         self.low, self.high = limits[:, 0], limits[:, 1]
-        self.control_dt = experiment.control_dt
+        self.control_dt = world.control_dt
         self.max_step = np.radians(self.cfg.max_speed) * self.control_dt
 
     def reset(self, sim) -> None:

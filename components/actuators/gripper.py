@@ -11,7 +11,7 @@ import dataclasses
 
 import numpy as np
 
-from farsa.component import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig
 from farsa.errors import require
 from farsa.registry import register
 
@@ -25,7 +25,10 @@ class GripperConfig(DeviceConfig):
 
 @register("actuator", "gripper")
 class Gripper(Actuator):
+    """Provides `gripping`: whether each robot's gripper is on, (nsim, N) bool."""
+
     Config = GripperConfig
+    provides = ("gripping",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -40,10 +43,10 @@ class Gripper(Actuator):
         if site is not None:  # else the compiler names the missing site
             world.robot.actuator.add("adhesion", name=self.name, body=site.parent.name, gain=self.cfg.force, ctrlrange=[0, 1])
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.robots = experiment.robot_count
-        self.ctrl_ids = np.array([model.actuator(p + self.name).id for p in experiment.prefixes])
+    def bind(self, world) -> None:
+        model = world.model
+        self.robots = world.robot_count
+        self.ctrl_ids = np.array([model.actuator(p + self.name).id for p in world.prefixes])
 
     def reset(self, sim) -> None:
         self.gripping = np.zeros((len(sim.qpos), self.robots), dtype=bool)
@@ -51,3 +54,6 @@ class Gripper(Actuator):
     def write(self, sim, command) -> None:
         self.gripping[:] = command.reshape(-1, self.robots) > 0.5
         sim.ctrl[:, self.ctrl_ids] = self.gripping
+
+    def output(self, name: str, sim) -> np.ndarray:
+        return self.gripping

@@ -12,7 +12,7 @@ from typing import Dict
 
 import numpy as np
 
-from farsa.component import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig
 from farsa.registry import register
 
 
@@ -26,7 +26,10 @@ class HandFlexionConfig(DeviceConfig):
 
 @register("actuator", "hand_flexion")
 class HandFlexion(Actuator):
+    """Provides `hand_extension`: how open the hand is, (B,), 1 fully extended, 0 fully flexed (measured)."""
+
     Config = HandFlexionConfig
+    provides = ("hand_extension",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -41,15 +44,14 @@ class HandFlexion(Actuator):
             world.robot.actuator.add("position", name=f"{self.name}_{joint}", joint=joint, kp=self.cfg.kp,
                                      forcelimited=True, forcerange=[-self.cfg.force_limit, self.cfg.force_limit])
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.ctrl_ids = np.array([model.actuator(experiment.qualified(f"{self.name}_{j}")).id for j in self.joints])
-        self.qpos_ids = np.array([model.joint(experiment.qualified(j)).qposadr[0] for j in self.joints])
+    def bind(self, world) -> None:
+        model = world.model
+        self.ctrl_ids = np.array([model.actuator(world.qualified(f"{self.name}_{j}")).id for j in self.joints])
+        self.qpos_ids = np.array([model.joint(world.qualified(j)).qposadr[0] for j in self.joints])
         self.closure = np.radians([self.cfg.closure[j] for j in self.joints])
 
     def write(self, sim, command) -> None:
         sim.ctrl[:, self.ctrl_ids] = command * self.closure
 
-    def extension(self, sim) -> np.ndarray:
-        """How open the hand is, (B,): 1 fully extended, 0 fully flexed (measured)."""
+    def output(self, name: str, sim) -> np.ndarray:
         return 1.0 - np.clip(sim.qpos[:, self.qpos_ids] / self.closure, 0.0, 1.0).mean(axis=1)

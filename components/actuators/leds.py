@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 from typing import List
 
+import numpy as np
+
 from farsa.errors import FarsaError
 from farsa.registry import register
 
@@ -21,10 +23,19 @@ class LedsConfig(EmitterConfig):
 
 @register("actuator", "leds")
 class Leds(Emitter):
+    """Provides `led_rgb`: each robot's colour, (nsim, N, 3), dark in the channels it lacks."""
+
     Config = LedsConfig
+    provides = ("led_rgb",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
         wrong = [c for c in cfg.channels if c not in COLOURS]
         if wrong or not cfg.channels:
             raise FarsaError(f"actuator leds: channels must be some of {', '.join(COLOURS)}, got {list(cfg.channels)}")
+        self.channel_ids = [COLOURS.index(c) for c in cfg.channels]
+
+    def output(self, name: str, sim) -> np.ndarray:
+        rgb = np.zeros((*self.state.shape[:2], len(COLOURS)))
+        rgb[..., self.channel_ids] = self.state
+        return rgb

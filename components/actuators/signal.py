@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 from typing import List
 
+import numpy as np
+
 from farsa.registry import register
 
 from ._emitter import Emitter, EmitterConfig
@@ -18,4 +20,10 @@ class SignalConfig(EmitterConfig):
 
 @register("actuator", "signal")
 class Signal(Emitter):
+    """Provides `signal`: what each robot emits on its first channel, (nsim, N)."""
+
     Config = SignalConfig
+    provides = ("signal",)
+
+    def output(self, name: str, sim) -> np.ndarray:
+        return self.state[..., 0]

@@ -12,7 +12,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.component import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig
 from farsa.errors import FarsaError, require
 from farsa.registry import register
 
@@ -26,16 +26,18 @@ class WheelsConfig(DeviceConfig):
     torque: float = 0.05  # N·m per wheel, at most
 
 
-def wheel_radius(experiment, device) -> float:
-    body = getattr(experiment.robot, "body", None)
-    if body is None or not hasattr(body, "wheel_radius"):
-        raise FarsaError(f"{device} needs a wheeled robot; robot '{experiment.robot.name}' has no wheels")
-    return body.wheel_radius
+def wheel_radius(world, device) -> float:
+    if "wheel_radius" not in world.robot_constants:
+        raise FarsaError(f"{device} needs a wheeled robot; robot '{world.robot_name}' has no wheels")
+    return world.robot_constants["wheel_radius"]
 
 
 @register("actuator", "wheels")
 class Wheels(Actuator):
+    """Provides `wheel_speed`: each robot's wheel speeds as fractions of max_speed, (nsim, N, 2)."""
+
     Config = WheelsConfig
+    provides = ("wheel_speed",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -55,11 +57,15 @@ class Wheels(Actuator):
             world.robot.actuator.add("velocity", name=f"{self.name}_{joint}", joint=joint, kv=kv,
                                      forcelimited=True, forcerange=[-self.cfg.torque, self.cfg.torque])
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.robots = experiment.robot_count
-        self.ctrl_ids = np.array([[model.actuator(f"{p}{self.name}_{j}").id for j in self.cfg.joints] for p in experiment.prefixes])
-        self.max_omega = self.cfg.max_speed / wheel_radius(experiment, self.name)
+    def bind(self, world) -> None:
+        model = world.model
+        self.robots = world.robot_count
+        self.ctrl_ids = np.array([[model.actuator(f"{p}{self.name}_{j}").id for j in self.cfg.joints] for p in world.prefixes])
+        self.max_omega = self.cfg.max_speed / wheel_radius(world, self.name)
+        self.dof = np.array([[model.joint(p + j).dofadr[0] for j in self.cfg.joints] for p in world.prefixes])
+
+    def output(self, name: str, sim) -> np.ndarray:
+        return sim.qvel[:, self.dof] / self.max_omega
 
     def write(self, sim, command) -> None:
         omega = (2.0 * command - 1.0) * self.max_omega

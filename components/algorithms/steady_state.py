@@ -4,6 +4,9 @@ Genes are 8-bit integers decoded as w = range - (g / 255) * 2 * range. Each gene
 every parent makes one offspring by flipping each bit with probability mutation_rate;
 parents and offspring are all evaluated, and offspring that beat parents replace the
 worst parents. That is the best `parents` of the union, parents winning ties.
+
+State: `parents` (uint8), `offspring` (between ask and tell), the PCG64 state `rng`, and
+`best_params`, `best_fitness`.
 """
 
 from __future__ import annotations
@@ -12,8 +15,8 @@ import dataclasses
 
 import numpy as np
 
-from farsa.algorithm import Algorithm, AlgorithmConfig
 from farsa.errors import require
+from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 
@@ -23,6 +26,13 @@ class SteadyStateConfig(AlgorithmConfig):
     generations: int = 5000
     parents: int = 20
     mutation_rate: float = 0.05  # per bit
+
+
+def generator(state: dict) -> np.random.Generator:
+    """The state's random stream, continued where it stopped."""
+    bits = np.random.PCG64()
+    bits.state = state
+    return np.random.Generator(bits)
 
 
 @register("algorithm", "steady_state")
@@ -35,40 +45,32 @@ class SteadyStateGA(Algorithm):
         require(cfg.parents >= 1, "algorithm.parents", "at least 1", cfg.parents)
         require(0.0 <= cfg.mutation_rate <= 1.0, "algorithm.mutation_rate", "a probability in [0, 1]", cfg.mutation_rate)
 
-    def __init__(self, cfg, num_parameters, seed):
-        super().__init__(cfg, num_parameters, seed)
-        self.rng = np.random.default_rng(seed)
-        self.parents = self.rng.integers(0, 256, size=(cfg.parents, num_parameters), dtype=np.uint8)
-        self.offspring = None
+    def init(self, seed: np.random.SeedSequence) -> dict:
+        rng = np.random.default_rng(seed)
+        parents = rng.integers(0, 256, size=(self.cfg.parents, self.num_parameters), dtype=np.uint8)
+        return {"parents": parents, "rng": rng.bit_generator.state, "best_params": None, "best_fitness": -np.inf}
 
     def decode(self, genes: np.ndarray) -> np.ndarray:
         r = self.cfg.weight_range
         return r - genes.astype(np.float64) / 255.0 * 2.0 * r
 
-    def mutate(self, genes: np.ndarray) -> np.ndarray:
+    def mutate(self, genes: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         bits = np.unpackbits(genes[..., None], axis=-1)
-        flips = self.rng.random(bits.shape) < self.cfg.mutation_rate
+        flips = rng.random(bits.shape) < self.cfg.mutation_rate
         return np.packbits(bits ^ flips, axis=-1)[..., 0]
 
-    def ask(self) -> np.ndarray:
-        self.offspring = self.mutate(self.parents)
-        return self.decode(np.concatenate([self.parents, self.offspring]))
+    def ask(self, state: dict) -> tuple[np.ndarray, dict]:
+        rng = generator(state["rng"])
+        offspring = self.mutate(state["parents"], rng)
+        return self.decode(np.concatenate([state["parents"], offspring])), state | {"offspring": offspring,
+                                                                                   "rng": rng.bit_generator.state}
 
-    def tell(self, fitness) -> None:
-        union = np.concatenate([self.parents, self.offspring])
+    def tell(self, state: dict, fitness: np.ndarray) -> dict:
+        union = np.concatenate([state["parents"], state["offspring"]])
         order = np.argsort(-np.asarray(fitness), kind="stable")[: self.cfg.parents]
-        self.parents = union[order]
-        self.best_params = self.decode(union[order[0]])
-        self.best_fitness = float(fitness[order[0]])
-
-    def state(self):
-        return {"parents": self.parents, "best_params": self.best_params}, {
-            "rng": self.rng.bit_generator.state, "best_fitness": self.best_fitness}
-
-    def restore(self, arrays, meta) -> None:
-        self.parents = arrays["parents"].astype(np.uint8)
-        self.best_params, self.best_fitness = arrays["best_params"], meta["best_fitness"]
-        self.rng.bit_generator.state = meta["rng"]
+        told = {k: v for k, v in state.items() if k != "offspring"}
+        return told | {"parents": union[order], "best_params": self.decode(union[order[0]]),
+                       "best_fitness": float(fitness[order[0]])}
 
     def describe(self) -> dict:
         return super().describe() | {

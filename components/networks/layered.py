@@ -21,9 +21,9 @@ from typing import Any, Dict, List
 import numpy as np
 
 from farsa import registry
-from farsa.component import Component, ComponentConfig
+from farsa.interfaces import ComponentConfig, Network
 from farsa.errors import FarsaError, closest, require
-from farsa.neuron import logistic
+from ..neurons.logistic import logistic
 
 
 @dataclasses.dataclass
@@ -48,12 +48,11 @@ class LayeredConfig(ComponentConfig):
 
 
 @registry.register("network", "layered")
-class Layered(Component):
+class Layered(Network):
     Config = LayeredConfig
 
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
-        super().__init__(cfg)
-        self.inputs, self.outputs = inputs, outputs
+        super().__init__(cfg, inputs, outputs, tags)
         require(cfg.hidden >= 0, "network.hidden", "0 or more", cfg.hidden)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
         self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]
@@ -61,7 +60,7 @@ class Layered(Component):
         fixed_out = {k for c in self.circuits for k in c["outputs"]}
         self.evolved_in = np.array([i for i in range(len(inputs)) if i not in fixed_in], dtype=int)
         self.evolved_out = np.array([k for k in range(len(outputs)) if k not in fixed_out], dtype=int)
-        self.n_in, self.n_hidden, self.n_out = len(inputs), cfg.hidden, len(outputs)
+        self.n_hidden = cfg.hidden
         k = self.neuron.params_per_neuron
         n_in, h, n_out = len(self.evolved_in), self.n_hidden, len(self.evolved_out)
         blocks = [("w_in_hidden", (n_in, h)), ("b_hidden", (h,))]
@@ -130,10 +129,10 @@ class Layered(Component):
         full[:, self.free] = genomes
         return full
 
-    def load(self, genomes: np.ndarray, trials: int) -> None:
-        """Set the weights of P individuals, each run on `trials` simulations."""
+    def load(self, genomes: np.ndarray, copies: int) -> None:
+        """Set the weights of P networks, each run on `copies` rows."""
         full = self.full_parameters(genomes)
-        self.P, self.T = len(full), trials
+        self.P, self.T = len(full), copies
 
         def block(name):
             sl, shape = self.blocks[name]
@@ -174,6 +173,9 @@ class Layered(Component):
             self.motor = logistic(net_out)
         self._apply_clamp("motor", self.motor)
         return self.motor.reshape(self.P * self.T, self.n_out)
+
+    def hidden_state(self, row: int) -> np.ndarray:
+        return np.array(self.hidden[row // self.T, row % self.T], dtype=float) if self.n_hidden else np.zeros(0)
 
     def _apply_clamp(self, layer: str, values: np.ndarray) -> None:
         for which, index, value in self._clamp:

@@ -6,7 +6,8 @@ in [-5, 5] as |p| / 5, so a lies in [0, 1].
 
 import numpy as np
 
-from farsa.neuron import Neuron, logistic
+from farsa.interfaces import Neuron
+from .logistic import logistic
 from farsa.registry import register
 
 PARAMETER_RANGE = 5.0

@@ -1,9 +1,17 @@
 """The logistic neuron of paper eq. 1: o = 1 / (1 + e^-net)."""
 
-from farsa.neuron import Neuron
+import numpy as np
+
+from farsa.interfaces import Neuron
 from farsa.registry import register
+
+
+def logistic(z: np.ndarray) -> np.ndarray:
+    # exp of -z overflows for very negative z; clip keeps it finite and silent
+    return 1.0 / (1.0 + np.exp(-np.clip(z, -60.0, 60.0)))
 
 
 @register("neuron", "logistic")
 class Logistic(Neuron):
-    pass
+    def activate(self, net, previous, params):
+        return logistic(net)

@@ -1,7 +1,7 @@
 """The binary threshold neuron: 1 when the net input is positive, else 0."""
 
 
-from farsa.neuron import Neuron
+from farsa.interfaces import Neuron
 from farsa.registry import register
 
 

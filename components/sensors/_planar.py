@@ -13,7 +13,7 @@ import zlib
 
 import numpy as np
 
-from farsa.component import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Sensor
 from farsa.errors import FarsaError
 from farsa.noise import Noise, NoiseConfig
 
@@ -23,12 +23,12 @@ class PlanarSensorConfig(DeviceConfig):
     noise: NoiseConfig = dataclasses.field(default_factory=NoiseConfig)
 
 
-def free_joint_adr(experiment) -> np.ndarray:
+def free_joint_adr(world) -> np.ndarray:
     """qpos address of each robot's free joint (N,)."""
     try:
-        return np.array([experiment.model.joint(name).qposadr[0] for name in experiment.qualified_all("root")])
+        return np.array([world.model.joint(name).qposadr[0] for name in world.qualified_all("root")])
     except KeyError:
-        raise FarsaError(f"robot '{experiment.robot.name}' has no free joint 'root': it is not a mobile robot") from None
+        raise FarsaError(f"robot '{world.robot_name}' has no free joint 'root': it is not a mobile robot") from None
 
 
 def poses(qpos: np.ndarray, adr: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -49,9 +49,9 @@ class PlanarSensor(Sensor):
         super().__init__(cfg)
         self.noise = Noise(cfg.noise, f"sensor {self.name}", salt=zlib.crc32(f"{self.name}:{cfg.tag}".encode()))
 
-    def bind(self, experiment) -> None:
-        self.robots = experiment.robot_count
-        self.root_adr = free_joint_adr(experiment)
+    def bind(self, world) -> None:
+        self.robots = world.robot_count
+        self.root_adr = free_joint_adr(world)
 
     def reset(self, sim) -> None:
         self.noise.reset(sim.qpos, len(sim.qpos) * self.robots)
@@ -60,6 +60,10 @@ class PlanarSensor(Sensor):
         self.measure(sim, out.reshape(-1, self.robots, self.size))  # splits the rows: a view, no copy
         self.noise.apply(out)
         self.last = out
+
+    def output(self, name: str, sim) -> np.ndarray:
+        """This step's reading, noise and all, (rows, size): what the sensor's `provides` name gives."""
+        return self.last
 
     @abc.abstractmethod
     def measure(self, sim, out: np.ndarray) -> None:

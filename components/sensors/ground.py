@@ -45,10 +45,10 @@ def floor_patches(model: mujoco.MjModel) -> tuple[float, list]:
 class Ground(SiteSensor):
     Config = GroundConfig
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
-        self.site_ids = np.array([[model.site(p + s).id for s in self.cfg.sites] for p in experiment.prefixes])
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
+        self.site_ids = np.array([[model.site(p + s).id for s in self.cfg.sites] for p in world.prefixes])
         self.floor, self.patches = floor_patches(model)
 
     def measure(self, sim, out) -> None:

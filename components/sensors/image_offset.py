@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 
-from farsa.component import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
 
 
@@ -38,13 +38,13 @@ class ImageOffset(Sensor):
     def required_sites(self) -> list[str]:
         return [self.cfg.point] + ([] if self.cfg.reference == "centre" else [self.cfg.reference])
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        camera = model.camera(experiment.qualified(self.cfg.camera))
+    def bind(self, world) -> None:
+        model = world.model
+        camera = model.camera(world.qualified(self.cfg.camera))
         self.camera_id = camera.id
         self.focal = 1.0 / np.tan(np.radians(camera.fovy[0]) / 2)
-        self.point_id = model.site(experiment.qualified(self.cfg.point)).id
-        self.reference_id = None if self.cfg.reference == "centre" else model.site(experiment.qualified(self.cfg.reference)).id
+        self.point_id = model.site(world.qualified(self.cfg.point)).id
+        self.reference_id = None if self.cfg.reference == "centre" else model.site(world.qualified(self.cfg.reference)).id
         self.half_span = 1.0 if self.reference_id is None else 2.0
 
     def _project(self, sim, site_id) -> np.ndarray:

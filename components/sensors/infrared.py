@@ -71,6 +71,7 @@ def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
 @register("sensor", "infrared")
 class Infrared(SiteSensor):
     Config = InfraredConfig
+    provides = ("infrared",)  # this step's readings, (rows, sites)
     fields = ("sensordata",)
 
     def __init__(self, cfg):
@@ -95,12 +96,12 @@ class Infrared(SiteSensor):
                 # and the kinematic2d engine skips what lies beyond it
                 world.robot.sensor.add("rangefinder", name=name, site=name, cutoff=self.cfg.range)
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
         # (N, sites, rays) addresses in sensordata
         self.adr = np.array([[[model.sensor(p + self._ray_name(s, r)).adr[0] for r in range(self.cfg.rays)]
-                              for s in self.cfg.sites] for p in experiment.prefixes])
+                              for s in self.cfg.sites] for p in world.prefixes])
 
     def measure(self, sim, out) -> None:
         _readings(sim.field("sensordata"), self.adr, out, *self.curve)

@@ -7,7 +7,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.component import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
 
 
@@ -28,8 +28,8 @@ class JointPosition(Sensor):
     def required_joints(self) -> list[str]:
         return list(self.cfg.joints)
 
-    def bind(self, experiment) -> None:
-        joints = [experiment.model.joint(experiment.qualified(j)) for j in self.cfg.joints]
+    def bind(self, world) -> None:
+        joints = [world.model.joint(world.qualified(j)) for j in self.cfg.joints]
         self.qpos_ids = np.array([j.qposadr[0] for j in joints])
         limits = np.array([j.range for j in joints])
         self.low, self.scale = limits[:, 0], 1.0 / (limits[:, 1] - limits[:, 0])

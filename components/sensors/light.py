@@ -32,17 +32,17 @@ class LightConfig(PlanarSensorConfig):
     half_distance: float = 0.3  # m: a lamp straight ahead this far away reads 0.5
 
 
-def sensor_frames(experiment, sites: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def sensor_frames(world, sites: list[str]) -> tuple[np.ndarray, np.ndarray]:
     """Each site's (x, y) and heading in its robot's frame, read from the compiled world."""
-    model = experiment.model
+    model = world.model
     data = mujoco.MjData(model)
-    data.qpos[:] = experiment.qpos0
+    data.qpos[:] = world.qpos0
     mujoco.mj_kinematics(model, data)
-    root = model.joint(experiment.qualified_all("root")[0]).bodyid[0]
+    root = model.joint(world.qualified_all("root")[0]).bodyid[0]
     rotation, origin = data.xmat[root].reshape(3, 3), data.xpos[root]
     local, heading = [], []
     for site in sites:
-        sid = model.site(experiment.qualified_all(site)[0]).id
+        sid = model.site(world.qualified_all(site)[0]).id
         local.append((rotation.T @ (data.site_xpos[sid] - origin))[:2])
         axis = rotation.T @ data.site_xmat[sid].reshape(3, 3)[:, 2]
         heading.append(np.arctan2(axis[1], axis[0]))
@@ -57,14 +57,14 @@ class Light(SiteSensor):
         super().__init__(cfg)
         require(cfg.half_distance > 0, f"sensor {self.name}: half_distance", "positive", cfg.half_distance)
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
         lamps = [i for i in range(model.nlight) if model.light(i).name.startswith("lamp")]
         if not lamps:
             raise FarsaError(f"sensor {self.name}: the world has no lamps; give the task some, e.g. task.lamps=[[0.2, 0.0, 0.05]]")
         self.lamps = model.light_pos[lamps, :2].copy()  # lamps hang from the world body: fixed positions
-        self.local, self.heading = sensor_frames(experiment, self.cfg.sites)
+        self.local, self.heading = sensor_frames(world, self.cfg.sites)
 
     def measure(self, sim, out: np.ndarray) -> None:
         x, y, yaw = poses(sim.qpos, self.root_adr)  # (nsim, N)

@@ -18,9 +18,7 @@ import numpy as np
 from farsa.errors import require
 from farsa.registry import register
 
-from ..actuators._emitter import find_emitter
 from ..actuators.leds import COLOURS as CHANNELS
-from ..actuators.leds import Leds
 from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
 
 
@@ -64,20 +62,19 @@ class LinearCamera(PlanarSensor):
     def required_sites(self) -> list[str]:
         return [self.cfg.site]
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
-        self.site_ids = np.array([model.site(name).id for name in experiment.qualified_all(self.cfg.site)])
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
+        self.site_ids = np.array([model.site(name).id for name in world.qualified_all(self.cfg.site)])
         props = cylinders(model)
         self.static_xy = np.array([model.geom_pos[g, :2] for g, _, _, _ in props]).reshape(-1, 2)
         self.prop_mocap = np.array([m for _, m, _, _ in props], dtype=int)
-        robot_radius = experiment.robot.body.radius
+        robot_radius = world.robot_constants["radius"]
         self.radius = np.concatenate([np.full(self.robots, robot_radius), [r for _, _, r, _ in props]])
         self.prop_rgb = np.array([c for _, _, _, c in props]).reshape(-1, 3)
-        self.robot_rgb = np.array(model.geom_rgba[model.geom(experiment.qualified("chassis")).id, :3])
-        self.leds = find_emitter(experiment, Leds)
-        if self.leds is not None:
-            self.led_channels = [CHANNELS.index(c) for c in self.leds.cfg.channels]
+        self.robot_rgb = np.array(model.geom_rgba[model.geom(world.qualified("chassis")).id, :3])
+        leds = world.readings("led_rgb")
+        self.led_rgb = leds[0] if leds else None
 
     def objects(self, sim, x, y) -> tuple[np.ndarray, np.ndarray]:
         """Every object's xy (nsim, M, 2) and rgb (nsim, M, 3): the robots first, then the props."""
@@ -87,9 +84,8 @@ class LinearCamera(PlanarSensor):
         if moving.any():
             prop_xy[:, moving] = sim.mocap_pos[:, self.prop_mocap[moving], :2] + self.static_xy[moving]
         xy = np.concatenate([np.stack([x, y], axis=-1), prop_xy], axis=1)
-        if self.leds is not None:  # a robot with LEDs shows their colour, dark when they are off
-            robot_rgb = np.zeros((nsim, self.robots, 3))
-            robot_rgb[..., self.led_channels] = self.leds.state
+        if self.led_rgb is not None:  # a robot with LEDs shows their colour, dark when they are off
+            robot_rgb = self.led_rgb(sim)
         else:
             robot_rgb = np.broadcast_to(self.robot_rgb, (nsim, self.robots, 3))
         rgb = np.concatenate([robot_rgb, np.broadcast_to(self.prop_rgb, (nsim, *self.prop_rgb.shape))], axis=1)

@@ -11,7 +11,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from farsa.component import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Sensor
 from farsa.errors import FarsaError
 from farsa.registry import register
 
@@ -40,20 +40,22 @@ class RelativePosition(Sensor):
     def required_sites(self) -> list[str]:
         return [s for s in (self.cfg.point, self.cfg.origin) if s != "base"]
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.point_id = model.site(experiment.qualified(self.cfg.point)).id
+    def bind(self, world) -> None:
+        model = world.model
+        self.point_id = model.site(world.qualified(self.cfg.point)).id
         if self.cfg.origin == "base":
             self.origin_id = None
-            self.base = np.array(experiment.robot.cfg.base_pos, dtype=float)
+            self.base = np.array(world.robot_base_pos, dtype=float)
         else:
-            self.origin_id = model.site(experiment.qualified(self.cfg.origin)).id
+            self.origin_id = model.site(world.qualified(self.cfg.origin)).id
         if self.cfg.bounds is not None:
             low, high = np.array(self.cfg.bounds, dtype=float)
         else:
             if self.origin_id is not None:
                 raise FarsaError(f"sensor {self.name}: bounds: null needs origin: base; give explicit bounds for origin {self.cfg.origin}")
-            offsets = experiment.task.reachable_targets - self.base
+            targets = world.reading("reachable_targets", f"sensor {self.name} with bounds: null",
+                                    "; give explicit bounds")(None)
+            offsets = targets - self.base
             low, high = offsets.min(axis=0), offsets.max(axis=0)
         self.low, self.scale = low, 1.0 / np.maximum(high - low, 1e-9)
 

@@ -11,11 +11,9 @@ import dataclasses
 
 import numpy as np
 
-from farsa.errors import FarsaError, require
+from farsa.errors import require
 from farsa.registry import register
 
-from ..actuators._emitter import find_emitter
-from ..actuators.signal import Signal
 from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
 
 
@@ -38,11 +36,9 @@ class SignalReceiver(PlanarSensor):
         self.size, self.labels = cfg.sectors, [f"sector{k}" for k in range(cfg.sectors)]
         self.sectors, self.range = int(cfg.sectors), float(cfg.range)  # plain numbers for the step loop
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        self.emitter = find_emitter(experiment, Signal)
-        if self.emitter is None:
-            raise FarsaError(f"sensor {self.name} hears the 'signal' actuator; add one to the task's actuators")
+    def bind(self, world) -> None:
+        super().bind(world)
+        self.signal = world.reading("signal", f"sensor {self.name}", ": add a 'signal' actuator to the task's actuators")
 
     def measure(self, sim, out) -> None:
         x, y, yaw = poses(sim.qpos, self.root_adr)
@@ -51,7 +47,7 @@ class SignalReceiver(PlanarSensor):
         strength[:, np.arange(self.robots), np.arange(self.robots)] = 0.0
         sector = (np.floor(wrap(np.arctan2(dy, dx) - yaw[..., None] + self.width / 2) % (2 * np.pi) / self.width)
                   .astype(int) % self.sectors)
-        received = strength * self.emitter.state[:, None, :, 0]  # the first channel
+        received = strength * self.signal(sim)[:, None, :]
         out[:] = 0.0
         for k in range(self.sectors):
             out[..., k] = np.where(sector == k, received, 0.0).max(axis=2)

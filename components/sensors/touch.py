@@ -11,7 +11,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.component import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
 
 
@@ -38,9 +38,9 @@ class Touch(Sensor):
         for site in self.cfg.sites:
             world.robot.sensor.add("touch", name=f"touch_{site}", site=site)
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.adr = np.array([model.sensor(experiment.qualified(f"touch_{s}")).adr[0] for s in self.cfg.sites])
+    def bind(self, world) -> None:
+        model = world.model
+        self.adr = np.array([model.sensor(world.qualified(f"touch_{s}")).adr[0] for s in self.cfg.sites])
 
     def read(self, sim, out) -> None:
         np.greater(sim.field("sensordata")[:, self.adr], self.cfg.threshold, out=out)

@@ -46,12 +46,12 @@ class Traction(PlanarSensor):
             wheel.add("site", name=f"{self.name}_{joint}", size=[0.001], group=4)  # at the axle
             world.robot.sensor.add("force", name=f"{self.name}_{joint}", site=f"{self.name}_{joint}")
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
-        names = [[p + f"{self.name}_{j}" for j in self.cfg.joints] for p in experiment.prefixes]
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
+        names = [[p + f"{self.name}_{j}" for j in self.cfg.joints] for p in world.prefixes]
         self.adr = np.array([[model.sensor(n).adr[0] for n in row] for row in names])  # (N, wheels)
-        self.wheel_qpos = np.array([[model.joint(p + j).qposadr[0] for j in self.cfg.joints] for p in experiment.prefixes])
+        self.wheel_qpos = np.array([[model.joint(p + j).qposadr[0] for j in self.cfg.joints] for p in world.prefixes])
 
     def measure(self, sim, out) -> None:
         data = sim.field("sensordata")

@@ -31,11 +31,11 @@ class WheelSpeed(PlanarSensor):
     def required_joints(self) -> list[str]:
         return list(self.cfg.joints)
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        model = experiment.model
-        self.dof = np.array([[model.joint(p + j).dofadr[0] for j in self.cfg.joints] for p in experiment.prefixes])
-        self.scale = wheel_radius(experiment, self.name) / self.cfg.max_speed
+    def bind(self, world) -> None:
+        super().bind(world)
+        model = world.model
+        self.dof = np.array([[model.joint(p + j).dofadr[0] for j in self.cfg.joints] for p in world.prefixes])
+        self.scale = wheel_radius(world, self.name) / self.cfg.max_speed
 
     def measure(self, sim, out) -> None:
         out[:] = np.clip(0.5 + 0.5 * sim.qvel[:, self.dof] * self.scale, 0.0, 1.0)

@@ -10,18 +10,18 @@ every engine.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Dict, List
+from typing import Any, List
 
 import numpy as np
 
-from farsa.component import Component, ComponentConfig
+from farsa.interfaces import Task, TaskConfig, Team
 from farsa.errors import FarsaError, require
 
 from ..sensors._planar import free_joint_adr
 
 
 @dataclasses.dataclass
-class ArenaTaskConfig(ComponentConfig):
+class ArenaTaskConfig(TaskConfig):
     control_hz: float = 10.0
     duration_s: float = 30.0
     trials: int = 8
@@ -34,13 +34,12 @@ class ArenaTaskConfig(ComponentConfig):
     wall_thickness: float = 0.01
     collision_margin: float = 0.002  # m: closer than this to a wall or prop counts as a collision
     start_clearance: float = 0.1  # m at least between bodies at a trial's start (none starts at its goal)
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
     sensors: List[Any] = dataclasses.field(default_factory=list)
     actuators: List[Any] = dataclasses.field(default_factory=list)
 
 
-class ArenaTask(Component):
-    """A task in a walled square arena; subclasses add props, `step` and `score`."""
+class ArenaTask(Task):
+    """A task in a walled square arena; subclasses add props, `step`, `score` and `report`."""
 
     worst_trial_fitness = 0.0
 
@@ -58,11 +57,8 @@ class ArenaTask(Component):
     def devices(self):
         return list(self.cfg.sensors), list(self.cfg.actuators)
 
-    def required_joints(self) -> list[str]:
-        return []
-
-    def required_sites(self) -> list[str]:
-        return []
+    def team(self) -> Team:
+        return Team(robots=self.cfg.robots, networks=self.cfg.robots if self.cfg.heterogeneous else 1)
 
     def build(self, world) -> None:
         c = self.cfg
@@ -93,12 +89,12 @@ class ArenaTask(Component):
         """(name, radius, rgba) of discs drawn on the floor at the arena's centre (named patch*)."""
         return []
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.robots = experiment.robot_count
-        self.root_adr = free_joint_adr(experiment)
-        self.root_z = experiment.qpos0[self.root_adr + 2]
-        self.robot_radius = experiment.robot.body.radius
+    def bind(self, world) -> None:
+        model = world.model
+        self.robots = world.robot_count
+        self.root_adr = free_joint_adr(world)
+        self.root_z = world.qpos0[self.root_adr + 2]
+        self.robot_radius = world.robot_constants["radius"]
         self.prop_mocap = np.array([model.body(n).mocapid[0] for n, _, _ in self.prop_geoms()], dtype=int)
         self.prop_radius = np.array([r for _, r, _ in self.prop_geoms()])
 
@@ -126,7 +122,7 @@ class ArenaTask(Component):
                 return xy
         raise FarsaError(f"task '{self.name}': no room for everything in a {self.cfg.arena_side} m arena; raise task.arena_side")
 
-    def training_trials(self, rng: np.random.Generator) -> dict:
+    def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         return self.place(rng, self.cfg.trials)
 
     def post_evaluation_trials(self) -> dict:
@@ -164,15 +160,6 @@ class ArenaTask(Component):
         """(nsim,) any robot of the world touching a wall or a prop (clearances: if already measured)."""
         wall, props = clearances or self.clearances(sim)
         return (wall < self.margin).any(axis=1) | (props < self.margin).any(axis=(1, 2))
-
-    def curriculum_state(self) -> dict:
-        return {}
-
-    def restore_curriculum(self, state: dict) -> None:
-        pass
-
-    def end_generation(self, fitness, per_trial, details) -> None:
-        pass
 
     def describe(self) -> dict:
         return {"name": self.name, "robots": self.robots, "trial_steps": self.trial_steps, "control_hz": self.cfg.control_hz,

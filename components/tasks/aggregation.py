@@ -33,6 +33,7 @@ class AggregationConfig(ArenaTaskConfig):
 @register("task", "aggregation")
 class Aggregation(ArenaTask):
     Config = AggregationConfig
+    headline = "mean_final_spread_m"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -58,7 +59,7 @@ class Aggregation(ArenaTask):
         if step >= self.first_scored:
             self.total += np.clip(1.0 - self.spread / self.start_spread, 0.0, 1.0)
 
-    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / (self.trial_steps - self.first_scored)
         return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy()}
 

@@ -14,10 +14,9 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from farsa.errors import FarsaError, require
+from farsa.errors import require
 from farsa.registry import register
 
-from ..actuators.gripper import Gripper
 from ._arena import ArenaTask, ArenaTaskConfig
 
 
@@ -32,6 +31,7 @@ class AssemblyConfig(ArenaTaskConfig):
 @register("task", "assembly")
 class Assembly(ArenaTask):
     Config = AssemblyConfig
+    headline = "mean_holding_fraction"
     fields = ("sensordata",)
 
     def __init__(self, cfg):
@@ -55,13 +55,10 @@ class Assembly(ArenaTask):
                                     objtype=mujoco.mjtObj.mjOBJ_BODY, objname=jaw + self.cfg.jaw_body,
                                     reftype=mujoco.mjtObj.mjOBJ_XBODY, refname=other + self.cfg.robot_body, intprm=found)
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        grippers = [a for a in experiment.actuators if isinstance(a, Gripper)]
-        if not grippers:
-            raise FarsaError(f"task '{self.name}' scores gripping: it needs a gripper actuator")
-        self.gripper = grippers[0]
-        model, n = experiment.model, self.robots
+    def bind(self, world) -> None:
+        super().bind(world)
+        self.gripping = world.reading("gripping", f"task '{self.name}'", ": add a gripper actuator")
+        model, n = world.model, self.robots
         self.pair_adr = np.array([[model.sensor(self._pair(i, j)).adr[0] for j in range(n) if j != i] for i in range(n)])
 
     def reset(self, sim, trials, individuals) -> None:
@@ -71,11 +68,11 @@ class Assembly(ArenaTask):
 
     def step(self, sim, step: int) -> None:
         touching = (sim.field("sensordata")[:, self.pair_adr] > 0).any(axis=2)  # (nsim, N)
-        holding = (touching & self.gripper.gripping).mean(axis=1)
+        holding = (touching & self.gripping(sim)).mean(axis=1)
         self.total += holding
         self.held = holding
 
-    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
         return fitness, {"holding_fraction": fitness.copy(), "holding_at_end": self.held.copy()}
 

@@ -31,6 +31,7 @@ class DiscriminationConfig(ArenaTaskConfig):
 @register("task", "discrimination")
 class Discrimination(ArenaTask):
     Config = DiscriminationConfig
+    headline = "mean_near_fraction"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -48,7 +49,7 @@ class Discrimination(ArenaTask):
         self.alive &= ~self.collided(sim, clearances)
         self.near_steps += self.alive & (clearances[1][:, 0, 0] < self.near)
 
-    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.near_steps / self.trial_steps
         return fitness, {"near_steps": self.near_steps.copy(), "collided": ~self.alive}
 

@@ -18,11 +18,8 @@ from typing import List
 
 import numpy as np
 
-from farsa.errors import FarsaError
 from farsa.registry import register
 
-from ..actuators.wheels import Wheels
-from ..sensors.infrared import Infrared
 from ._arena import ArenaTask, ArenaTaskConfig
 
 
@@ -37,32 +34,30 @@ class ObstacleAvoidanceConfig(ArenaTaskConfig):
 @register("task", "obstacle_avoidance")
 class ObstacleAvoidance(ArenaTask):
     Config = ObstacleAvoidanceConfig
+    headline = "mean_phi"
 
     def prop_geoms(self):
         return [(f"obstacle{i}", self.cfg.obstacle_radius, list(self.cfg.obstacle_rgba)) for i in range(self.cfg.obstacles)]
 
-    def bind(self, experiment) -> None:
-        super().bind(experiment)
-        wheels = [a for a in experiment.actuators if isinstance(a, Wheels)]
-        self.ir = [s for s in experiment.sensors if isinstance(s, Infrared)]
-        if not wheels or not self.ir:
-            raise FarsaError(f"task '{self.name}' scores wheel speeds and IR readings: it needs a wheels actuator and an infrared sensor")
-        self.wheels = wheels[0]
-        model = experiment.model
-        self.wheel_dof = np.array([[model.joint(p + j).dofadr[0] for j in self.wheels.cfg.joints] for p in experiment.prefixes])
+    def bind(self, world) -> None:
+        super().bind(world)
+        self.wheel_speed = world.reading("wheel_speed", f"task '{self.name}'", ": add a wheels actuator")
+        self.ir = world.readings("infrared")
+        if not self.ir:
+            world.reading("infrared", f"task '{self.name}'", ": add an infrared sensor")
 
     def reset(self, sim, trials, individuals) -> None:
         super().reset(sim, trials, individuals)
         self.total = np.zeros(len(self.alive))
 
     def step(self, sim, step: int) -> None:
-        speed = np.clip(sim.qvel[:, self.wheel_dof] / self.wheels.max_omega, -1.0, 1.0)  # (nsim, N, 2)
+        speed = np.clip(self.wheel_speed(sim), -1.0, 1.0)  # (nsim, N, 2)
         forward = np.clip(speed.mean(axis=-1), 0.0, 1.0)
         turn = np.abs(speed[..., 0] - speed[..., 1]) / 2.0
-        ir = np.max([s.last.reshape(len(sim.qpos), self.robots, -1).max(axis=-1) for s in self.ir], axis=0)
+        ir = np.max([read(sim).reshape(len(sim.qpos), self.robots, -1).max(axis=-1) for read in self.ir], axis=0)
         self.total += (forward * (1.0 - np.sqrt(turn)) * (1.0 - ir)).mean(axis=1)
 
-    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
         return fitness, {"phi": fitness.copy(), "collided": self.collided(sim)}
 

@@ -28,6 +28,7 @@ class PhototaxisConfig(ArenaTaskConfig):
 @register("task", "phototaxis")
 class Phototaxis(ArenaTask):
     Config = PhototaxisConfig
+    headline = "mean_near_fraction"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -46,7 +47,7 @@ class Phototaxis(ArenaTask):
         distance = np.min([np.hypot(x[:, 0] - fx, y[:, 0] - fy) for fx, fy in self.feet], axis=0)
         self.near_steps += self.alive & (distance < self.near)
 
-    def score(self, sim, trials) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         return self.near_steps / self.trial_steps, {"near_steps": self.near_steps.copy(), "collided": ~self.alive}
 
     def report(self, details: dict) -> dict:

@@ -18,7 +18,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from farsa.component import Component, ComponentConfig
+from farsa.interfaces import Task, TaskConfig
 from farsa.errors import FarsaError, closest, require
 from farsa.registry import register
 
@@ -42,13 +42,12 @@ class SettleConfig:
 
 
 @dataclasses.dataclass
-class ReachConfig(ComponentConfig):
+class ReachConfig(TaskConfig):
     name: str = "reach"
     encoding: str = "unsteady"  # steady | unsteady
     incremental: bool = False
     trials: int = 400
     duration_s: float = 17.5
-    control_hz: float = 25.0
     crowding: str = "euclidean"  # euclidean | per_axis: how the training subset is spread
     jitter_diameter: float = 0.02  # m
     distance_scale: float = 0.04  # m, eq. 2
@@ -58,8 +57,6 @@ class ReachConfig(ComponentConfig):
     grid: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
     # clamp (degrees) that the actuators use, by interpolation from the task's YAML
     joint_ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
-    # start posture (degrees) of the driven joints; other joints keep the robot's posture
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
     incremental_threshold: IncrementalConfig = dataclasses.field(default_factory=IncrementalConfig)
     settle: SettleConfig = dataclasses.field(default_factory=SettleConfig)
     encodings: Dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> {sensors, actuators}
@@ -119,9 +116,13 @@ def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarr
 
 
 @register("task", "reach")
-class Reach(Component):
+class Reach(Task):
+    """Provides `reachable_targets`: the (2304, 3) palm positions of the grid (a constant)."""
+
     Config = ReachConfig
     worst_trial_fitness = 0.0  # an unstable simulation's trial scores this
+    headline = "reached_percent"
+    provides = ("reachable_targets",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -134,7 +135,6 @@ class Reach(Component):
             require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
         require(cfg.jitter_diameter >= 0, "task.jitter_diameter", "0 or more", cfg.jitter_diameter)
         self.trial_steps = int(cfg.duration_s * cfg.control_hz)
-        self.threshold = cfg.incremental_threshold.start if cfg.incremental else 0.0
 
     # -- what the compiler asks -------------------------------------------------------
     def devices(self) -> tuple[list, list]:
@@ -152,11 +152,14 @@ class Reach(Component):
         body = world.arena.worldbody.add("body", name="target", mocap=True)
         body.add("site", name="target", type="sphere", size=[0.01], rgba=[1, 0.2, 0.2, 0.6])
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.hand_site = model.site(experiment.qualified(self.cfg.hand_site)).id
+    def bind(self, world) -> None:
+        model = world.model
+        self.hand_site = model.site(world.qualified(self.cfg.hand_site)).id
+        # settling: the driven joints' angles, and the most a still joint moves in a step
+        self.settle_qpos = np.array([model.joint(world.qualified(j)).qposadr[0] for j in world.driven_joints])
+        self.settle_limit = np.radians(self.cfg.settle.speed) * world.control_dt
         self.target_mocap = model.body("target").mocapid[0]
-        self.reachable_targets = self.palm_positions(experiment, self.grid_postures())
+        self.reachable_targets = self.palm_positions(world, self.grid_postures())
         if self.cfg.crowding not in ("euclidean", "per_axis"):
             raise FarsaError(f"task.crowding must be euclidean or per_axis, got '{self.cfg.crowding}'")
         self.training_indices = crowding_subset(
@@ -170,21 +173,24 @@ class Reach(Component):
         combos = np.array(list(itertools.product(*(self.cfg.grid[n] for n in names))), dtype=float)
         return {name: combos[:, i] for i, name in enumerate(names)}
 
-    def palm_positions(self, experiment, postures: dict[str, np.ndarray]) -> np.ndarray:
+    def palm_positions(self, world, postures: dict[str, np.ndarray]) -> np.ndarray:
         """World position of the hand site at each posture (degrees), by batched kinematics."""
-        model = experiment.model
+        model = world.model
         n = len(next(iter(postures.values())))
         batch = mujoco.batch.Batch(model, nsim=n, nthread=1)
         qpos = batch.bind("qpos")
-        qpos[:] = experiment.qpos0
+        qpos[:] = world.qpos0
         for joint, degrees in postures.items():
-            qpos[:, model.joint(experiment.qualified(joint)).qposadr[0]] = np.radians(degrees)
+            qpos[:, model.joint(world.qualified(joint)).qposadr[0]] = np.radians(degrees)
         site_xpos = batch.bind("site_xpos")
         batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
         return site_xpos[:, self.hand_site].copy()
 
     # -- trials -------------------------------------------------------------------------
-    def training_trials(self, rng: np.random.Generator) -> dict:
+    def output(self, name: str, sim) -> np.ndarray:
+        return self.reachable_targets
+
+    def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         centres = self.training_targets
         return {"targets": centres + sphere_jitter(rng, len(centres), self.cfg.jitter_diameter)}
 
@@ -193,32 +199,40 @@ class Reach(Component):
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
         sim.mocap_pos[:, self.target_mocap] = np.tile(trials["targets"], (individuals, 1))
+        self.still_for = np.zeros(sim.nsim, dtype=np.int32)
+        self.previous = sim.qpos[:, self.settle_qpos].copy()
 
-    def step(self, sim, step: int) -> None:
-        pass
+    def still_running(self, sim, step: int) -> np.ndarray | None:
+        """Settling: a trial ends once every driven joint has been still for `settle.steps` steps."""
+        if self.cfg.settle.steps <= 0:
+            return None
+        current = sim.qpos[:, self.settle_qpos]
+        still = np.abs(current - self.previous).max(axis=1) < self.settle_limit
+        self.still_for = np.where(still, self.still_for + 1, 0)
+        self.previous[:] = current
+        moving = self.still_for < self.cfg.settle.steps
+        return None if moving.all() else np.flatnonzero(moving)
 
-    def score(self, sim, trials: dict) -> tuple[np.ndarray, dict]:
+    def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         """Per-simulation fitness (eq. 2 terms) and the final distances."""
         distance = np.linalg.norm(sim.site_xpos[:, self.hand_site] - sim.mocap_pos[:, self.target_mocap], axis=1)
         fitness = np.exp(-distance / self.cfg.distance_scale)
-        if self.threshold > 0:
-            fitness[distance < self.threshold] = 1.0
+        threshold = curriculum.get("threshold_m", 0.0)
+        if threshold > 0:
+            fitness[distance < threshold] = 1.0
         return fitness, {"distance": distance}
 
     # -- curriculum ---------------------------------------------------------------------
-    def end_generation(self, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> None:
+    def initial_curriculum(self) -> dict:
+        return {"threshold_m": float(self.cfg.incremental_threshold.start)} if self.cfg.incremental else {}
+
+    def next_curriculum(self, curriculum: dict, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> dict:
         """Shrink the incremental threshold after a generation whose mean trial fitness passes."""
-        rule = self.cfg.incremental_threshold
-        if self.threshold > 0 and np.mean(per_trial) > rule.mean_trial_fitness_above:
-            self.threshold *= 1.0 - rule.shrink
-            if self.threshold < rule.zero_below:
-                self.threshold = 0.0
-
-    def curriculum_state(self) -> dict:
-        return {"threshold_m": self.threshold} if self.cfg.incremental else {}
-
-    def restore_curriculum(self, state: dict) -> None:
-        self.threshold = state.get("threshold_m", self.threshold)
+        rule, threshold = self.cfg.incremental_threshold, curriculum.get("threshold_m", 0.0)
+        if threshold > 0 and np.mean(per_trial) > rule.mean_trial_fitness_above:
+            threshold *= 1.0 - rule.shrink
+            return {"threshold_m": 0.0 if threshold < rule.zero_below else float(threshold)}
+        return curriculum
 
     def report(self, details: dict) -> dict:
         distance = details["distance"]

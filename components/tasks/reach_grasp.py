@@ -23,7 +23,7 @@ from typing import Any, Dict, List
 import mujoco
 import numpy as np
 
-from farsa.component import Component, ComponentConfig
+from farsa.interfaces import Task, TaskConfig
 from farsa.errors import FarsaError, require
 from farsa.registry import register
 
@@ -38,9 +38,8 @@ class CurriculumConfig:
 
 
 @dataclasses.dataclass
-class ReachGraspConfig(ComponentConfig):
+class ReachGraspConfig(TaskConfig):
     name: str = "reach_grasp"
-    control_hz: float = 25.0
     trial_steps: int = 300
     hold_steps: int = 10  # with the table removed
     post_evaluation_trials: int = 100
@@ -56,17 +55,17 @@ class ReachGraspConfig(ComponentConfig):
     palm_geom: str = "r_palm_geom"
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = 0.05  # m: a held ball has fallen less than this after the table went
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
     curriculum: CurriculumConfig = dataclasses.field(default_factory=CurriculumConfig)
     sensors: List[Any] = dataclasses.field(default_factory=list)
     actuators: List[Any] = dataclasses.field(default_factory=list)
 
 
 @register("task", "reach_grasp")
-class ReachGrasp(Component):
+class ReachGrasp(Task):
     Config = ReachGraspConfig
     worst_trial_fitness = 0.0
     fields = ("sensordata",)
+    headline = "success_rate"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -77,19 +76,14 @@ class ReachGrasp(Component):
         levels = cfg.curriculum
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
-        self.level = 0
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
 
-    @property
-    def trials(self) -> int:
-        return self.cfg.curriculum.trials[self.level]
+    def trials(self, curriculum: dict) -> int:
+        return self.cfg.curriculum.trials[curriculum["curriculum_level"]]
 
     # -- what the compiler asks -------------------------------------------------------
     def devices(self):
         return list(self.cfg.sensors), list(self.cfg.actuators)
-
-    def required_joints(self) -> list[str]:
-        return []
 
     def required_sites(self) -> list[str]:
         return [self.cfg.hand_site]
@@ -118,19 +112,17 @@ class ReachGrasp(Component):
                             objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=qualified(body),
                             reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
 
-    def bind(self, experiment) -> None:
-        model = experiment.model
-        self.hand_site = model.site(experiment.qualified(self.cfg.hand_site)).id
+    def bind(self, world) -> None:
+        model = world.model
+        self.hand_site = model.site(world.qualified(self.cfg.hand_site)).id
         self.ball_site = model.site("ball").id
         self.ball_qpos = model.joint("ball").qposadr[0]
         self.table_mocap = model.body("table").mocapid[0]
         self.table_pos = np.array([*self.cfg.table_centre, self.cfg.table_top - self.cfg.table_half_size[2]])
         self.palm_adr = model.sensor("ball_palm_contact").adr[0]
         self.digit_adr = np.array([model.sensor(f"ball_{d}_contact").adr[0] for d in self.cfg.digits])
-        hands = [a for a in experiment.actuators if hasattr(a, "extension")]
-        if not hands:
-            raise FarsaError("task reach_grasp needs a hand actuator (hand_flexion) to measure finger extension")
-        self.hand = hands[0]
+        self.extension = world.reading("hand_extension", "task reach_grasp (finger extension, eqs. 6-7)",
+                                       ": add a hand_flexion actuator")
 
     # -- trials -------------------------------------------------------------------------
     def ball_positions(self, rng: np.random.Generator, count: int) -> np.ndarray:
@@ -140,8 +132,8 @@ class ReachGrasp(Component):
         xy = area + rng.uniform(-c.area_side / 2, c.area_side / 2, size=(count, 2))
         return np.column_stack([xy, np.full(count, c.table_top + c.ball_radius)])
 
-    def training_trials(self, rng: np.random.Generator) -> dict:
-        return {"ball": self.ball_positions(rng, self.trials)}
+    def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
+        return {"ball": self.ball_positions(rng, self.trials(curriculum))}
 
     def post_evaluation_trials(self) -> dict:
         return {"ball": self.ball_positions(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
@@ -153,7 +145,7 @@ class ReachGrasp(Component):
         sim.mocap_pos[:, self.table_mocap] = self.table_pos
         n, steps = len(balls), self.cfg.trial_steps
         self.start_z = balls[:, 2].copy()
-        self.extension = np.zeros((n, steps))
+        self.extension_steps = np.zeros((n, steps))
         self.palm_contact = np.zeros((n, steps), dtype=bool)
         self.digits_touching = np.zeros((n, steps), dtype=np.int8)
         self.distance = np.zeros(n)
@@ -161,7 +153,7 @@ class ReachGrasp(Component):
     def step(self, sim, step: int) -> None:
         if step < self.steps:
             sensordata = sim.field("sensordata")
-            self.extension[:, step] = self.hand.extension(sim)
+            self.extension_steps[:, step] = self.extension(sim)
             self.palm_contact[:, step] = sensordata[:, self.palm_adr] > 0
             self.digits_touching[:, step] = (sensordata[:, self.digit_adr] > 0).sum(axis=1)
         if step == self.steps - 1:
@@ -169,8 +161,8 @@ class ReachGrasp(Component):
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
 
-    def score(self, sim, trials: dict) -> tuple[np.ndarray, dict]:
-        components = fitness_components(self.distance, self.palm_contact, self.extension, self.digits_touching,
+    def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
+        components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching,
                                         sim.site_xpos[:, self.ball_site, 2] - self.start_z)
         fitness = 0.3 * components["D"] + 0.2 * components["T"] + 0.2 * components["O"] * components["C"] \
             + 0.3 * components["Q"] + components["G"]
@@ -180,19 +172,19 @@ class ReachGrasp(Component):
         return fitness, components | {"success": held.astype(float)}
 
     # -- curriculum ---------------------------------------------------------------------
-    def end_generation(self, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> None:
+    def initial_curriculum(self) -> dict:
+        return self._level(0)
+
+    def _level(self, level: int) -> dict:
+        return {"trials": self.cfg.curriculum.trials[level], "curriculum_level": level}
+
+    def next_curriculum(self, curriculum: dict, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> dict:
         """Add trials as soon as one individual holds the ball in enough of its trials."""
-        if self.level >= len(self.cfg.curriculum.advance_at):
-            return
+        level = int(curriculum["curriculum_level"])
+        if level >= len(self.cfg.curriculum.advance_at):
+            return curriculum
         best_rate = float(details["success"].mean(axis=1).max())
-        if best_rate >= self.cfg.curriculum.advance_at[self.level] - 1e-9:
-            self.level += 1
-
-    def curriculum_state(self) -> dict:
-        return {"trials": self.trials, "curriculum_level": self.level}
-
-    def restore_curriculum(self, state: dict) -> None:
-        self.level = int(state["curriculum_level"])
+        return self._level(level + 1) if best_rate >= self.cfg.curriculum.advance_at[level] - 1e-9 else curriculum
 
     def report(self, details: dict) -> dict:
         per_area = {}
@@ -207,7 +199,10 @@ class ReachGrasp(Component):
 
     def describe(self) -> dict:
         return {"name": self.name, "trial_steps": self.cfg.trial_steps, "hold_steps": self.cfg.hold_steps,
-                "control_hz": self.cfg.control_hz, "trials": self.trials, "areas": len(self.cfg.areas)}
+                "control_hz": self.cfg.control_hz, "trials": self.cfg.curriculum.trials[0], "areas": len(self.cfg.areas)}
+
+    def scripted_controller(self, experiment, trials: dict):
+        return scripted_grasp(experiment, trials["ball"])
 
 
 def scripted_grasp(experiment, balls: np.ndarray, close_at: int = 150):

@@ -1,7 +1,6 @@
 # FARSA's Khepera example: find the cylinder and stay near it; a trial ends on collision.
 defaults:
   - /schema/task/discrimination@_here_
-  - override /engine@_global_.engine: kinematic2d   # engine=dynamic for MuJoCo physics
   - _self_
 
 name: discrimination
@@ -13,8 +12,4 @@ arena_side: 0.6
 cylinder_radius: 0.0125   # a 2.5 cm cylinder, about Nolfi's (1996)
 near: 0.05            # m between the bodies: the IR sensors' range
 start_clearance: 0.1  # every trial starts at least this far from the cylinder
-sensors:
-  - {name: infrared, sites: [ir0, ir1, ir2, ir3, ir4, ir5, ir6, ir7], range: 0.05, saturation: 0.005,
-     noise: {kind: uniform, amount: 0.05}}
-actuators:
-  - {name: wheels, max_speed: 0.1}
+

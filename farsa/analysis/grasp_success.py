@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import FarsaError
-from .plots import figure, load_runs, output_path, save
+from .plots import figure, headline, load_runs, output_path, save
 
 COMPONENTS = {"D": "distance", "T": "touch", "O": "open", "C": "close", "Q": "fingers", "G": "lift"}
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("runs", nargs="+", help="a sweep (multirun) dir, or run dirs, of the reach_grasp task")
+    parser.add_argument("runs", nargs="+", help="a sweep (multirun) dir, or run dirs, of the grasp experiment")
 
 
 def table(runs) -> str:
@@ -31,7 +31,7 @@ def table(runs) -> str:
         if post is None:
             cells += ["not post-evaluated"] + [""] * len(areas)
         else:
-            rates.append(100.0 * post["success_rate"])
+            rates.append(100.0 * post[headline(r)])
             cells += [f"{rates[-1]:.0f}"] + [f"{post['success_percent_by_area'].get(a, float('nan')):.0f}" for a in areas]
         lines.append("| " + " | ".join(cells) + " |")
     if rates:
@@ -41,9 +41,10 @@ def table(runs) -> str:
 
 def run(args) -> list:
     runs, where = load_runs(args.runs)
-    runs = [r for r in runs if r.config.task.name == "reach_grasp"]
+    # the grasp runs: their champions' trials carry eqs. 6-11's components
+    runs = [r for r in runs if r.best and set(COMPONENTS) <= set(r.best[0].get("trials", {}))]
     if not runs:
-        raise FarsaError(f"no reach_grasp runs in {', '.join(args.runs)}")
+        raise FarsaError(f"no run of the grasp experiment (fitness components {', '.join(COMPONENTS)}) in {', '.join(args.runs)}")
     md = output_path(args.out, where, "grasp_success.md")
     md.parent.mkdir(parents=True, exist_ok=True)
     md.write_text(f"# Grasp success per replication ({len(runs)} runs)\n\n" + table(runs))

@@ -24,20 +24,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--layers", default="sensor,hidden,motor", help="which layers' neurons to lesion (comma-separated)")
 
 
-def headline(report: dict) -> tuple[str, float] | None:
-    """The task's main post-evaluation figure, if it has one."""
-    for key in ("reached_percent", "success_rate"):
-        if key in report:
-            return key, float(report[key])
-    return None
-
-
 def run(args) -> list:
     record = open_run(args.run)
     experiment = rebuild(record)
     network = experiment.network
-    if not hasattr(network, "set_clamp"):
-        raise FarsaError(f"network '{network.name}' has no lesions (set_clamp)")
     layers = [layer.strip() for layer in args.layers.split(",")]
     neurons = [n for n in network.neuron_labels() if n.split(".")[0] in layers]
     genome = record.best_genome()
@@ -64,14 +54,12 @@ def run(args) -> list:
     ax.grid(axis="y", alpha=0.3)
     png = save(fig, output_path(args.out, pathlib.Path(args.run), "lesions.png"))
 
-    key = headline(baseline)
-    head = "| neuron | label | fitness | drop |" + (f" {key[0]} |" if key else "")
-    lines = [head, "|" + "---|" * (head.count("|") - 1),
-             f"| none | | {baseline['fitness']:.4g} | 0 |" + (f" {key[1]:.4g} |" if key else "")]
+    key = experiment.task.headline  # the task's main post-evaluation figure
+    head = f"| neuron | label | fitness | drop | {key} |"
+    lines = [head, "|" + "---|" * (head.count("|") - 1), f"| none | | {baseline['fitness']:.4g} | 0 | {baseline[key]:.4g} |"]
     labels = dict(zip(network.neuron_labels(), network.inputs + [f"hidden {j}" for j in range(network.n_hidden)] + network.outputs))
     for (neuron, report), d in zip(rows, drop):
-        value = headline(report)
-        lines.append(f"| {neuron} | {labels[neuron]} | {report['fitness']:.4g} | {d:.4g} |" + (f" {value[1]:.4g} |" if value else ""))
+        lines.append(f"| {neuron} | {labels[neuron]} | {report['fitness']:.4g} | {d:.4g} | {report[key]:.4g} |")
     md = png.with_suffix(".md")
     md.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -42,6 +42,13 @@ def condition(run: Run) -> str:
     return " ".join(kept) or "default"
 
 
+def headline(run: Run) -> str:
+    """The post-evaluation key of the run's task's main figure."""
+    from .. import registry
+
+    return registry.lookup("task", run.config.task.name).headline
+
+
 def load_runs(paths) -> tuple[list[Run], pathlib.Path]:
     """Runs from run dirs and sweep dirs (every job of a sweep), and where outputs go by default."""
     runs = []

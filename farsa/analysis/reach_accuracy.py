@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import FarsaError
-from .plots import figure, load_runs, output_path, save
+from .plots import figure, headline, load_runs, output_path, save
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("runs", nargs="+", help="a sweep (multirun) dir, or run dirs, of the reach task")
+    parser.add_argument("runs", nargs="+", help="a sweep (multirun) dir, or run dirs, of the reaching experiment")
 
 
 def label(cfg) -> str:
@@ -25,15 +25,15 @@ def run(args) -> list:
     from ..rerun import rebuild
 
     runs, where = load_runs(args.runs)
-    done = [r for r in runs if r.config.task.name == "reach" and r.post_evaluation and "distances_m" in r.post_evaluation]
+    done = [r for r in runs if r.post_evaluation and "distances_m" in r.post_evaluation]  # post-evaluated on targets
     if not done:
-        raise FarsaError(f"no finished reach run with a post-evaluation in {', '.join(args.runs)}")
+        raise FarsaError(f"no finished reaching run with a post-evaluation over targets in {', '.join(args.runs)}")
     order = [f"{e}\n{i}" for e in ("steady", "unsteady") for i in ("non-incremental", "incremental")]
     by_condition: dict[str, list[float]] = {}
     for r in done:
-        by_condition.setdefault(label(r.config), []).append(r.post_evaluation["reached_percent"])
+        by_condition.setdefault(label(r.config), []).append(r.post_evaluation[headline(r)])
     names = [c for c in order if c in by_condition] + [c for c in by_condition if c not in order]
-    targets = rebuild(done[0], engine="kinematic").task.reachable_targets
+    targets = rebuild(done[0], engine="kinematic").task.output("reachable_targets", None)
     distances = np.array([r.post_evaluation["distances_m"] for r in done])
     if distances.shape[1] != len(targets):
         raise FarsaError(f"post-evaluations cover {distances.shape[1]} targets, the task has {len(targets)}")

@@ -1,6 +1,10 @@
-"""Engines: what advances a batch of simulations by one control step."""
+"""Engines: what advances a batch of simulations by one control step (farsa.interfaces.Engine)."""
 
+import numba
 import numpy as np
+
+from ..errors import FarsaError
+from ..interfaces import Simulation
 
 
 def running(ids, failed: np.ndarray):
@@ -11,15 +15,40 @@ def running(ids, failed: np.ndarray):
     return ids[~failed[ids]]
 
 
-def allocate_state(engine, model, nsim: int) -> None:
-    """The batch state of an engine that keeps its own arrays (kinematic, kinematic2d)."""
-    engine.model, engine.nsim = model, nsim
-    engine.qpos = np.tile(model.qpos0, (nsim, 1))
-    engine.qvel = np.zeros((nsim, model.nv))
-    engine.ctrl = np.zeros((nsim, model.nu))
-    mocap_bodies = np.flatnonzero(model.body_mocapid >= 0)
-    mocap_bodies = mocap_bodies[np.argsort(model.body_mocapid[mocap_bodies])]
-    engine.mocap_pos = np.tile(model.body_pos[mocap_bodies], (nsim, 1, 1))
-    engine.site_xpos = np.zeros((nsim, model.nsite, 3))
-    engine.failed = np.zeros(nsim, dtype=bool)
-    engine._all = np.ones(nsim, dtype=np.bool_)
+def numba_threads(requested: int) -> int:
+    """numba's threads for a request (0: all it has)."""
+    return min(requested or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS)
+
+
+class ArraySimulation(Simulation):
+    """A batch whose state lives in numpy arrays of its own, stepped by numba kernels (the kinematic engines)."""
+
+    engine_name = "?"
+
+    def __init__(self, model, nsim: int, threads: int):
+        self.model, self.nsim, self.threads = model, nsim, threads
+        self.qpos = np.tile(model.qpos0, (nsim, 1))
+        self.qvel = np.zeros((nsim, model.nv))
+        self.ctrl = np.zeros((nsim, model.nu))
+        mocap_bodies = np.flatnonzero(model.body_mocapid >= 0)
+        mocap_bodies = mocap_bodies[np.argsort(model.body_mocapid[mocap_bodies])]
+        self.mocap_pos = np.tile(model.body_pos[mocap_bodies], (nsim, 1, 1))
+        self.site_xpos = np.zeros((nsim, model.nsite, 3))
+        self.failed = np.zeros(nsim, dtype=bool)
+        self._all = np.ones(nsim, dtype=np.bool_)
+
+    def reset(self, qpos0: np.ndarray) -> None:
+        numba.set_num_threads(self.threads)  # numba's pool is per process: set it for this batch
+        self.qpos[:] = qpos0
+        self.qvel[:] = 0
+        self.failed[:] = False
+
+    def _active(self, ids) -> np.ndarray:
+        if ids is None:
+            return self._all
+        active = np.zeros(self.nsim, dtype=np.bool_)
+        active[ids] = True
+        return active
+
+    def field(self, name: str) -> np.ndarray:
+        raise FarsaError(f"engine={self.engine_name} has no {name}; use engine=dynamic")

@@ -14,7 +14,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from ..component import Component, ComponentConfig
+from ..interfaces import ComponentConfig, Engine, Simulation
 from ..errors import FarsaError, require
 from ..registry import register
 from . import running
@@ -36,7 +36,7 @@ class DynamicEngineConfig(ComponentConfig):
 
 
 @register("engine", "dynamic")
-class DynamicEngine(Component):
+class DynamicEngine(Engine):
     Config = DynamicEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
@@ -48,7 +48,6 @@ class DynamicEngine(Component):
                 f"try {control_dt / max(1, round(substeps))}"
             )
         self.substeps = int(round(substeps))
-        self.control_dt = control_dt
         arena.option.timestep = self.cfg.timestep
         arena.option.integrator = self.cfg.integrator
         arena.option.cone = self.cfg.cone
@@ -61,12 +60,25 @@ class DynamicEngine(Component):
     def threads(self) -> int:
         return self.cfg.threads or os.cpu_count() or 1
 
-    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
-        """Allocate nsim simulations (reused while nsim stays the same), binding `fields` too."""
-        if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
-            return
-        self.model, self.nsim = model, nsim
-        self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=self.threads)
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> "DynamicSimulation":
+        return DynamicSimulation(model, nsim, self.threads, self.substeps, fields)
+
+    def describe(self) -> dict:
+        return {
+            "name": self.name,
+            "timestep_s": self.cfg.timestep,
+            "substeps_per_control_step": self.substeps,
+            "threads": self.threads,
+            "integrator": self.cfg.integrator,
+        }
+
+
+class DynamicSimulation(Simulation):
+    """nsim MjData in one mujoco.batch.Batch; the arrays are live views of the batch."""
+
+    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, substeps: int, fields=()):
+        self.model, self.nsim, self.threads, self.substeps = model, nsim, threads, substeps
+        self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=threads)
         self.qpos = self.batch.bind("qpos")
         self.qvel = self.batch.bind("qvel")
         self.ctrl = self.batch.bind("ctrl")
@@ -99,7 +111,8 @@ class DynamicEngine(Component):
         stepping, and the task scores them as its worst.
         """
         ids = running(ids, self.failed)
-        expected = (self.time if ids is None else self.time[ids]) + self.substeps * self.cfg.timestep * 0.999
+        timestep = self.model.opt.timestep
+        expected = (self.time if ids is None else self.time[ids]) + self.substeps * timestep * 0.999
         try:
             self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
         except mujoco.batch.SimulationError as err:
@@ -110,12 +123,3 @@ class DynamicEngine(Component):
             | (warned[stepped] > self._warned[stepped])
         if bad.any():
             self.failed[np.arange(self.nsim)[stepped][bad]] = True
-
-    def describe(self) -> dict:
-        return {
-            "name": self.name,
-            "timestep_s": self.cfg.timestep,
-            "substeps_per_control_step": self.substeps,
-            "threads": self.threads,
-            "integrator": self.cfg.integrator,
-        }

@@ -19,9 +19,9 @@ import mujoco
 import numba
 import numpy as np
 
-from ..component import Component, ComponentConfig
+from ..interfaces import ComponentConfig, Engine
 from ..errors import FarsaError, require
-from . import allocate_state, running
+from . import ArraySimulation, numba_threads, running
 from ..registry import register
 
 
@@ -38,17 +38,16 @@ def _quat_to_matrix(quat: np.ndarray) -> np.ndarray:
 
 
 @register("engine", "kinematic")
-class KinematicEngine(Component):
+class KinematicEngine(Engine):
     Config = KinematicEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
         require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
         self.control_dt = control_dt
-        self.substeps = 1
 
     @property
     def threads(self) -> int:
-        return min(self.cfg.threads or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS)
+        return numba_threads(self.cfg.threads)
 
     def check(self, model: mujoco.MjModel, fields=()) -> None:
         """Refuse, at compile time, a world this engine cannot run."""
@@ -60,13 +59,26 @@ class KinematicEngine(Component):
         if model.nu and (np.any(model.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT)
                          or np.any(model.actuator_biastype != mujoco.mjtBias.mjBIAS_AFFINE)):
             raise FarsaError("engine=kinematic needs every actuator to be a joint position servo; use engine=dynamic")
+        for body in range(1, model.nbody):
+            if np.count_nonzero(model.jnt_bodyid == body) > 1:
+                raise FarsaError(f"engine=kinematic takes one hinge per body; body {model.body(body).name} has "
+                                 f"{np.count_nonzero(model.jnt_bodyid == body)}")
 
-    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
-        numba.set_num_threads(self.threads)  # numba's pool is per process: set it for this experiment
-        if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
-            return
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> "KinematicSimulation":
         self.check(model, fields)
-        allocate_state(self, model, nsim)
+        return KinematicSimulation(model, nsim, self.threads, self.control_dt)
+
+    def describe(self) -> dict:
+        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations",
+                "threads": self.threads}
+
+
+class KinematicSimulation(ArraySimulation):
+    engine_name = "kinematic"
+
+    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, control_dt: float):
+        super().__init__(model, nsim, threads)
+        self.control_dt = control_dt
         self.xpos = np.zeros((nsim, model.nbody, 3))
         self.xmat = np.tile(np.eye(3), (nsim, model.nbody, 1, 1))
         self.servo_qpos = model.jnt_qposadr[model.actuator_trnid[:, 0]]
@@ -75,33 +87,19 @@ class KinematicEngine(Component):
         rot = np.array([_quat_to_matrix(q) for q in model.body_quat])
         joint_adr = np.full(model.nbody, -1, dtype=np.int64)
         axis, anchor = np.zeros((model.nbody, 3)), np.zeros((model.nbody, 3))
-        for body in range(1, model.nbody):
-            joints = np.flatnonzero(model.jnt_bodyid == body)
-            if len(joints) > 1:
-                raise FarsaError(f"engine=kinematic takes one hinge per body; body {model.body(body).name} has {len(joints)}")
-            if len(joints):
-                joint = int(joints[0])
-                joint_adr[body] = model.jnt_qposadr[joint]
-                axis[body] = model.jnt_axis[joint] / np.linalg.norm(model.jnt_axis[joint])
-                anchor[body] = model.jnt_pos[joint]
+        for joint in range(model.njnt):
+            body = model.jnt_bodyid[joint]
+            joint_adr[body] = model.jnt_qposadr[joint]
+            axis[body] = model.jnt_axis[joint] / np.linalg.norm(model.jnt_axis[joint])
+            anchor[body] = model.jnt_pos[joint]
         self._arrays = (parent, model.body_pos.copy(), rot, model.body_mocapid.astype(np.int64), joint_adr, axis, anchor,
                         model.site_bodyid.astype(np.int64), model.site_pos.copy())
 
-    def field(self, name: str) -> np.ndarray:
-        raise FarsaError(f"engine=kinematic has no {name}; use engine=dynamic")
+    def forward(self) -> None:
+        self._forward(None)
 
-    def reset(self, qpos0: np.ndarray) -> None:
-        self.qpos[:] = qpos0
-        self.qvel[:] = 0
-        self.failed[:] = False
-
-    def forward(self, ids=None) -> None:
-        if ids is None:
-            active = self._all
-        else:
-            active = np.zeros(self.nsim, dtype=np.bool_)
-            active[ids] = True
-        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, active, *self._arrays)
+    def _forward(self, ids) -> None:
+        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, self._active(ids), *self._arrays)
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are."""
@@ -114,11 +112,7 @@ class KinematicEngine(Component):
         self.qvel[:, self.servo_dof] = (self.qpos[:, self.servo_qpos] - previous) / self.control_dt
         self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
         self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
-        self.forward(ids)
-
-    def describe(self) -> dict:
-        return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations",
-                "threads": self.threads}
+        self._forward(ids)
 
 
 @numba.njit(parallel=True, cache=True)

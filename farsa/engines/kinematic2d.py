@@ -22,10 +22,10 @@ import mujoco
 import numba
 import numpy as np
 
-from ..component import Component, ComponentConfig
+from ..interfaces import ComponentConfig, Engine
 from ..errors import FarsaError, require
 from ..registry import register
-from . import allocate_state, running
+from . import ArraySimulation, numba_threads, running
 
 
 @dataclasses.dataclass
@@ -40,7 +40,7 @@ def _yaw(mat: np.ndarray) -> float:
 
 
 @register("engine", "kinematic2d")
-class Kinematic2dEngine(Component):
+class Kinematic2dEngine(Engine):
     Config = Kinematic2dEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
@@ -51,7 +51,7 @@ class Kinematic2dEngine(Component):
 
     @property
     def threads(self) -> int:
-        return min(self.cfg.threads or numba.config.NUMBA_NUM_THREADS, numba.config.NUMBA_NUM_THREADS)
+        return numba_threads(self.cfg.threads)
 
     # -- what the model must be -------------------------------------------------------------
     def check(self, model: mujoco.MjModel, fields=()) -> None:
@@ -114,13 +114,20 @@ class Kinematic2dEngine(Component):
                                radius=model.geom_size[chassis, 0], z=(z - model.geom_size[chassis, 1], z + model.geom_size[chassis, 1])))
         return dict(robots=robots, root_of=root_of, data=data)
 
-    # -- allocation -------------------------------------------------------------------------
-    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> None:
-        numba.set_num_threads(self.threads)
-        if getattr(self, "nsim", None) == nsim and getattr(self, "model", None) is model:
-            return
-        layout = self._layout(model, fields)
-        allocate_state(self, model, nsim)
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> "Kinematic2dSimulation":
+        return Kinematic2dSimulation(model, nsim, self.threads, self._layout(model, fields), self.substeps, self.control_dt)
+
+    def describe(self) -> dict:
+        return {"name": self.name, "timestep_s": self.control_dt / self.substeps, "substeps_per_control_step": self.substeps,
+                "motion": "exact differential-drive arcs, circle-box and circle-circle push-out", "threads": self.threads}
+
+
+class Kinematic2dSimulation(ArraySimulation):
+    engine_name = "kinematic2d"
+
+    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, layout: dict, substeps: int, control_dt: float):
+        super().__init__(model, nsim, threads)
+        self.substeps, self.control_dt = substeps, control_dt
         robots, data, root_of = layout["robots"], layout["data"], layout["root_of"]
         self.sensordata = np.zeros((nsim, model.nsensordata))
         # robots: qpos adr, dof adr, (ctrl, qpos, dof) of each wheel; wheel radius, base, body radius, z range
@@ -177,21 +184,12 @@ class Kinematic2dEngine(Component):
     def field(self, name: str) -> np.ndarray:
         if name == "sensordata":
             return self.sensordata
-        raise FarsaError(f"engine=kinematic2d has no {name}; use engine=dynamic")
+        return super().field(name)
 
-    def reset(self, qpos0: np.ndarray) -> None:
-        self.qpos[:] = qpos0
-        self.qvel[:] = 0
-        self.failed[:] = False
+    def forward(self) -> None:
+        self._forward(None)
 
-    def _active(self, ids) -> np.ndarray:
-        if ids is None:
-            return self._all
-        active = np.zeros(self.nsim, dtype=np.bool_)
-        active[ids] = True
-        return active
-
-    def forward(self, ids=None) -> None:
+    def _forward(self, ids) -> None:
         _sense(self.qpos, self.mocap_pos, self.site_xpos, self.sensordata, self._active(ids), *self._robots, *self._world, *self._sites)
 
     def step(self, ids=None) -> None:
@@ -203,11 +201,7 @@ class Kinematic2dEngine(Component):
         self.failed |= ~np.isfinite(self.qpos).all(axis=1)  # a NaN command ends only its own trial
         if self.failed.any():
             self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
-        self.forward(ids)
-
-    def describe(self) -> dict:
-        return {"name": self.name, "timestep_s": self.control_dt / self.substeps, "substeps_per_control_step": self.substeps,
-                "motion": "exact differential-drive arcs, circle-box and circle-circle push-out", "threads": self.threads}
+        self._forward(ids)
 
 
 @numba.njit(cache=True)

@@ -3,27 +3,22 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, List
-
 import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from farsa.component import ComponentConfig, Robot
+from farsa.interfaces import Robot, RobotConfig
 from farsa.registry import register
 
 from . import constants, hand, model_builder
 
 
 @dataclasses.dataclass
-class IcubConfig(ComponentConfig):
+class IcubConfig(RobotConfig):
     name: str = "icub"
     urdf_model: str = constants.URDF_MODEL  # which icub-models robot to derive from
-    right_hand: bool = True
-    eye_camera: bool = True  # camera "eye" on the head, between the eyes  # the five-finger hand of robots/icub/hand.py
-    base_pos: List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
-    # start posture in degrees; joints not listed start (and, if undriven, stay) at 0
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    right_hand: bool = True  # the five-finger hand of robots/icub/hand.py
+    eye_camera: bool = True  # camera "eye" on the head, between the eyes
 
 
 def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:

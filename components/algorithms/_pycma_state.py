@@ -1,0 +1,81 @@
+"""pycma's evolving state as plain arrays and JSON values, without pickle.
+
+`export` walks a live CMAEvolutionStrategy's attributes, recursing into pycma's own
+classes, and keeps the arrays, numbers, strings and lists of them; `load` writes them back
+into a fresh strategy built with the same options (the template). Skipped are what the
+constructor sets once and never changes (options, strategy parameters, transformations)
+and what is not state (loggers, timers, bound functions). pycma draws from NumPy's
+global RandomState, whose state goes with it.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+SKIP = frozenset({"opts", "inopts", "inputargs", "logger", "timer", "sp", "sp0", "gp", "boundary_handler", "const",
+                  "more_to_write", "_stopdict", "callbackstop", "adapt_sigma._es_opts", "sm._parameters",
+                  "sigma_vec._parameters", "_round_integer_variables",
+                  "_tell2_args"})  # _tell2_args: the last tell's arguments, kept for debugging only
+ARRAY_LIST, SCALAR = "#arrays", "#scalar"  # key suffixes: a list of arrays, a numpy scalar
+
+
+def _json(value) -> bool:
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return True
+    if isinstance(value, list):
+        return all(_json(v) for v in value)
+    if isinstance(value, dict):
+        return all(isinstance(k, str) and _json(v) for k, v in value.items())
+    return False
+
+
+def export(obj, prefix: str = "") -> dict:
+    """{attribute path: array or JSON value} of obj's state."""
+    out = {}
+    for key, value in vars(obj).items():
+        path = prefix + key
+        if path in SKIP or callable(value) and not type(value).__module__.startswith("cma"):
+            continue
+        if isinstance(value, np.ndarray):
+            out[path] = value.copy()
+        elif isinstance(value, np.generic):
+            out[path + SCALAR] = np.asarray(value)
+        elif _json(value):
+            out[path] = copy.deepcopy(value)  # pycma goes on changing its own lists and dicts
+        elif isinstance(value, list) and all(isinstance(v, np.ndarray) for v in value):
+            out[path + ARRAY_LIST] = np.array(value) if value else np.zeros(0)
+        elif type(value).__module__.startswith("cma"):
+            out |= export(value, path + ".")
+        else:
+            raise TypeError(f"pycma state {path}: cannot store a {type(value).__name__} without pickle")
+    return out
+
+
+def load(obj, state: dict) -> None:
+    """Write an export back into obj (a fresh strategy with the same options)."""
+    for path, value in state.items():
+        if path.endswith(SCALAR):
+            path, value = path[: -len(SCALAR)], np.asarray(value)[()]
+        elif path.endswith(ARRAY_LIST):
+            path, value = path[: -len(ARRAY_LIST)], [np.array(v) for v in value]
+        elif isinstance(value, np.ndarray):
+            value = value.copy()
+        else:
+            value = copy.deepcopy(value)
+        *parents, name = path.split(".")
+        target = obj
+        for part in parents:
+            target = getattr(target, part)
+        setattr(target, name, value)
+
+
+def global_random_state() -> dict:
+    kind, keys, pos, has_gauss, gauss = np.random.get_state()
+    return {"kind": kind, "keys": keys.copy(), "pos": int(pos), "has_gauss": int(has_gauss), "gauss": float(gauss)}
+
+
+def set_global_random_state(state: dict) -> None:
+    np.random.set_state((state["kind"], np.asarray(state["keys"], dtype=np.uint32), state["pos"], state["has_gauss"],
+                         state["gauss"]))

@@ -1,0 +1,467 @@
+"""The contracts: one abstract base per kind of component, and what the core hands them.
+
+Every registered component derives from the base of its kind. The core calls only what is
+declared here; a hook with a body is optional (its default is what the core assumes).
+
+Shapes: a batch holds B = individuals x trials simulations (B x robots network rows when
+a world holds several robots, a world's robots consecutive). Sensors fill (rows, size)
+arrays in [0, 1], actuators read (rows, size) commands in [0, 1].
+
+Order of calls, for one experiment:
+- construction: `Component(cfg)` (a network also gets its layer labels);
+- compile: `Task.devices`, `Robot.build`, `Engine.configure`, `Task.build`, each device's
+  `build` into each robot copy, then `build_spec` of the task and devices on the MjSpec;
+- `bind(world)` of the task, then the sensors, then the actuators, with a read-only
+  `WorldView` of the compiled world (never the Experiment);
+- per evaluation (`farsa.rollout`): `Simulation.reset`, `Task.reset`, `Simulation.forward`,
+  each device's `reset`, `Network.load_team`; per control step: sensors `read`, the network
+  `step_team`, actuators `write`, `Simulation.step(ids)`, `Task.step`, `Task.still_running`;
+  at the end `Task.score`.
+"""
+
+from __future__ import annotations
+
+import abc
+import dataclasses
+from typing import Any, Callable, ClassVar, Dict, List, Mapping
+
+import mujoco
+import numpy as np
+
+# -- shared ---------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class ComponentConfig:
+    name: str = "???"
+
+
+@dataclasses.dataclass
+class DeviceConfig(ComponentConfig):
+    tag: str = ""  # a name for this device, for network circuits that refer to it
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldView:
+    """What a component may know of the compiled world at `bind` time (read-only).
+
+    Other components' per-step values come through declared outputs: a component lists
+    the names it `provides` and answers `output(name, sim)`; another asks for them here
+    with `reading(name)`, and gets a function of the simulation batch.
+    """
+
+    model: mujoco.MjModel
+    control_dt: float  # s per control step
+    robot_count: int  # robots per world
+    prefixes: tuple  # each robot's name prefix in the model ("icub/"; "khepera0/", "khepera1/", ...)
+    qpos0: np.ndarray  # the start state (read-only), driven joints at the start posture
+    driven_joints: tuple  # the robot's joints an actuator drives, unprefixed
+    robot_name: str
+    robot_base_pos: tuple  # where robot 0 stands, m
+    robot_constants: Mapping[str, Any]  # the robot's own figures (radius, wheel_radius, ...)
+    providers: Mapping[str, tuple] = dataclasses.field(default_factory=dict)  # output name -> components
+
+    def qualified(self, name: str) -> str:
+        """A model element's full name: robot 0's prefix if robot 0 has it, else the name as given."""
+        prefixed = self.prefixes[0] + name
+        for kind in (mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_BODY,
+                     mujoco.mjtObj.mjOBJ_CAMERA, mujoco.mjtObj.mjOBJ_SENSOR, mujoco.mjtObj.mjOBJ_GEOM):
+            if mujoco.mj_name2id(self.model, kind, prefixed) >= 0:
+                return prefixed
+        return name
+
+    def qualified_all(self, name: str) -> list[str]:
+        """The element's full name in every robot of the world, robot by robot."""
+        return [prefix + name for prefix in self.prefixes]
+
+    def readings(self, name: str) -> list[Callable]:
+        """Every provider's reader of output `name`: functions of the simulation batch."""
+        return [lambda sim, p=p: p.output(name, sim) for p in self.providers.get(name, ())]
+
+    def reading(self, name: str, needed_by: str, hint: str = "") -> Callable:
+        """The (first) reader of output `name`; a one-line error naming who needs it if none."""
+        found = self.readings(name)
+        if not found:
+            from .errors import FarsaError
+
+            raise FarsaError(f"{needed_by} needs '{name}', which no component of this experiment provides{hint}")
+        return found[0]
+
+
+class Component:
+    """A registered part: `Config` is its option schema, `kind` and `name` come from @register."""
+
+    Config: ClassVar[type] = ComponentConfig
+    kind: ClassVar[str]
+    name: ClassVar[str]
+    provides: ClassVar[tuple] = ()  # outputs other components may read, through WorldView.reading
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+
+    def output(self, name: str, sim) -> np.ndarray:
+        """The current value of output `name` (one of `provides`) for the batch `sim`."""
+        raise KeyError(f"{self.kind} {self.name} provides no '{name}'")
+
+    def describe(self) -> dict:
+        return {"name": self.name}
+
+
+# -- robot ----------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class RobotConfig(ComponentConfig):
+    base_pos: List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # start posture in degrees; a joint not listed starts (and, if undriven, stays) at 0
+    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+
+
+class Robot(Component, abc.ABC):
+    """A robot: `build` returns a fresh MJCF tree; the compiler attaches one copy per robot.
+
+    Its elements are named in the world under the tree's model name ("icub/l_palm"; with
+    several robots "khepera0/", "khepera1/", ...). A free joint in the tree makes the
+    robot mobile; every other joint no actuator drives is welded at its posture.
+    """
+
+    Config = RobotConfig
+    gravity_compensation: ClassVar[bool] = False  # true: the bodies float, so servos need not hold them up
+    spacing: ClassVar[float] = 1.0  # m between copies as compiled, before a task places them
+
+    @abc.abstractmethod
+    def build(self):
+        """A fresh dm_control.mjcf RootElement of the robot."""
+
+    def constants(self) -> dict:
+        """The robot's own figures that devices and tasks may use (WorldView.robot_constants)."""
+        return {}
+
+
+# -- devices --------------------------------------------------------------------------
+
+
+class Device(Component):
+    """A sensor or an actuator: `size` values per network row, each with a label."""
+
+    Config = DeviceConfig
+    size: int = 0
+    labels: list[str]
+    fields: ClassVar[tuple] = ()  # MjData fields read besides qpos/site_xpos (the engine must have them)
+
+    def required_joints(self) -> list[str]:
+        """Robot joints this device needs (checked before anything is built)."""
+        return []
+
+    def required_sites(self) -> list[str]:
+        return []
+
+    def build(self, world) -> None:
+        """Add what the device needs to the world MJCF (world.arena, world.robot: the copy being built)."""
+
+    def build_spec(self, spec: mujoco.MjSpec, qualified: Callable[[str], str]) -> None:
+        """Add what dm_control's MJCF schema cannot say, on the whole world's MjSpec."""
+
+    def bind(self, world: WorldView) -> None:
+        """Look up model indices once, so read/write do no name lookups."""
+
+    def reset(self, sim) -> None:
+        """Called after the task reset each simulation to its start state."""
+
+    def describe(self) -> dict:
+        return {"name": self.name, "size": self.size, "labels": list(self.labels)}
+
+
+class Sensor(Device, abc.ABC):
+    @abc.abstractmethod
+    def read(self, sim, out: np.ndarray) -> None:
+        """Write this sensor's (rows, size) values, in [0, 1], into out."""
+
+
+class Actuator(Device, abc.ABC):
+    @abc.abstractmethod
+    def write(self, sim, command: np.ndarray) -> None:
+        """Apply motor-neuron outputs, (rows, size) in [0, 1], to the simulations."""
+
+
+# -- engine ---------------------------------------------------------------------------
+
+
+class Simulation(abc.ABC):
+    """A batch of `nsim` simulations of one model, as one engine runs them.
+
+    Arrays are live (nsim, ...) views that components read and write in place: qpos, qvel,
+    ctrl, mocap_pos (nsim, nmocap, 3), site_xpos (nsim, nsite, 3), and failed (nsim,) bool:
+    a simulation that went unstable, stopped and scored as its task's worst.
+    """
+
+    nsim: int
+    threads: int  # the threads this batch steps on
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    mocap_pos: np.ndarray
+    site_xpos: np.ndarray
+    failed: np.ndarray
+
+    @abc.abstractmethod
+    def reset(self, qpos0: np.ndarray) -> None:
+        """Every simulation back to qpos0 at rest, none failed."""
+
+    @abc.abstractmethod
+    def forward(self) -> None:
+        """Recompute positions (site_xpos, ...) from qpos and mocap_pos, for every simulation."""
+
+    @abc.abstractmethod
+    def step(self, ids: np.ndarray | None = None) -> None:
+        """One control step of the simulations `ids` (None: all); the others stay as they are."""
+
+    @abc.abstractmethod
+    def field(self, name: str) -> np.ndarray:
+        """A live (nsim, ...) MjData field beyond the standard ones (sensordata, ...)."""
+
+
+class Engine(Component, abc.ABC):
+    """How simulations advance: it sets the world's options, refuses models it cannot run,
+    and makes batches."""
+
+    substeps: int = 1  # engine steps per control step (set by configure)
+
+    @abc.abstractmethod
+    def configure(self, arena, control_dt: float) -> None:
+        """Set the world MJCF's options for this engine (timestep, integrator, ...)."""
+
+    @abc.abstractmethod
+    def check(self, model: mujoco.MjModel, fields=()) -> None:
+        """Raise a FarsaError, at compile time, for a world (or MjData fields) it cannot run."""
+
+    @abc.abstractmethod
+    def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> Simulation:
+        """A new batch of nsim simulations, with `fields` available through Simulation.field."""
+
+
+# -- network and neurons --------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class Team:
+    """How many robots share a world, and how many networks one genome holds for them."""
+
+    robots: int = 1
+    networks: int = 1  # 1: every robot runs its individual's one network; robots: each its own
+
+
+class Neuron(Component, abc.ABC):
+    """A neuron type: how net input (and state) become an output, in [0, 1]."""
+
+    params_per_neuron: ClassVar[int] = 0  # evolvable parameters each neuron adds (e.g. a time constant)
+    param_names: ClassVar[tuple] = ()
+
+    def __init__(self, cfg=None):
+        super().__init__(cfg)
+
+    @abc.abstractmethod
+    def activate(self, net: np.ndarray, previous: np.ndarray, params: np.ndarray | None) -> np.ndarray:
+        """Output from net input (P, T, n), the previous output and per-neuron params (P, 1, n, k)."""
+
+
+class Network(Component, abc.ABC):
+    """A controller with evolvable parameters: sensor values in, motor commands out.
+
+    `inputs` and `outputs` label the experiment's sensor and motor values; `tags` maps a
+    device's tag to (kind, indices), for hand-set circuits. Genomes are (G, num_parameters):
+    G networks, each run on `copies` rows.
+    """
+
+    n_in: int
+    n_out: int
+    num_parameters: int  # of one network
+
+    def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict | None = None):
+        super().__init__(cfg)
+        self.inputs, self.outputs = list(inputs), list(outputs)
+        self.n_in, self.n_out = len(inputs), len(outputs)
+
+    @abc.abstractmethod
+    def load(self, genomes: np.ndarray, copies: int) -> None:
+        """Set the parameters of G networks (G, num_parameters), each run on `copies` rows; reset state."""
+
+    @abc.abstractmethod
+    def step(self, sensors: np.ndarray) -> np.ndarray:
+        """(G * copies, n_in) sensor values, network by network -> (G * copies, n_out) motor commands."""
+
+    def hidden_state(self, row: int) -> np.ndarray:
+        """The internal neurons' outputs on one row (replays and plots); none by default."""
+        return np.zeros(0)
+
+    def neuron_labels(self) -> list[str]:
+        """Every neuron a lesion or clamp can name."""
+        return []
+
+    def set_clamp(self, clamp: dict) -> None:
+        """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
+        if clamp:
+            from .errors import FarsaError
+
+            raise FarsaError(f"network '{self.name}' has no lesions or clamps")
+
+    # a team: individuals x worlds x robots rows, a world's robots consecutive
+    def load_team(self, params: np.ndarray, team: Team, worlds: int) -> None:
+        """Load P genomes (P, team.networks * num_parameters) for P x worlds worlds of team.robots."""
+        self._team = (len(params), worlds, team)
+        if team.networks == 1:
+            self.load(params, worlds * team.robots)  # every robot of a world: its individual's clone
+        else:  # network p*N + r is robot r of individual p, run on its `worlds` worlds
+            self.load(params.reshape(len(params) * team.networks, -1), worlds)
+
+    def step_team(self, inputs: np.ndarray) -> np.ndarray:
+        """(P * worlds * robots, n_in), world by world -> (same rows, n_out)."""
+        individuals, worlds, team = self._team
+        if team.networks == 1:
+            return self.step(inputs)
+        group = team.networks  # rows (individual, world, robot) -> (individual, robot, world) and back
+        by_robot = inputs.reshape(individuals, worlds, group, -1).transpose(0, 2, 1, 3)
+        outputs = self.step(by_robot.reshape(len(inputs), -1)).reshape(individuals, group, worlds, -1)
+        return outputs.transpose(0, 2, 1, 3).reshape(len(inputs), -1)
+
+
+# -- task -----------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class TaskConfig(ComponentConfig):
+    control_hz: float = 25.0
+    # start posture (degrees) the task wants, over the robot's own
+    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+
+
+class Task(Component, abc.ABC):
+    """What the robots must do: the world's props, the devices, the trials and the fitness.
+
+    Trials are a dict of arrays whose first axis is the trial. A curriculum is a plain
+    JSON-able dict that the evolution loop carries from generation to generation (and
+    checkpoints); the task reads it and says what comes next, and keeps none of it.
+    """
+
+    Config = TaskConfig
+    trial_steps: int  # control steps of a whole trial
+    worst_trial_fitness: ClassVar[float] = 0.0  # what an unstable simulation's trial scores
+    fields: ClassVar[tuple] = ()  # MjData fields the task reads (the engine must have them)
+    headline: ClassVar[str]  # the key of `report` that is the task's main figure
+
+    @property
+    def control_dt(self) -> float:
+        return 1.0 / self.cfg.control_hz
+
+    def team(self) -> Team:
+        return Team()
+
+    @abc.abstractmethod
+    def devices(self) -> tuple[list, list]:
+        """The sensor entries and the actuator entries (config dicts with a `name`), in network order."""
+
+    def required_joints(self) -> list[str]:
+        return []
+
+    def required_sites(self) -> list[str]:
+        return []
+
+    def build(self, world) -> None:
+        """Add the task's props to world.arena (world.robots: every robot copy)."""
+
+    def build_spec(self, spec: mujoco.MjSpec, qualified: Callable[[str], str]) -> None:
+        """Add what dm_control's MJCF schema cannot say, on the whole world's MjSpec."""
+
+    def bind(self, world: WorldView) -> None:
+        """Look up model indices once."""
+
+    @abc.abstractmethod
+    def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
+        """One generation's trials, drawn from rng, at this curriculum."""
+
+    @abc.abstractmethod
+    def post_evaluation_trials(self) -> dict:
+        """The fixed trials a champion is post-evaluated on."""
+
+    @abc.abstractmethod
+    def reset(self, sim, trials: dict, individuals: int) -> None:
+        """Put each simulation at its trial's start (trials repeat for each individual)."""
+
+    def step(self, sim, step: int) -> None:
+        """After each control step: record what the fitness needs."""
+
+    def still_running(self, sim, step: int) -> np.ndarray | None:
+        """After Task.step: the simulations to keep stepping, or None for all (an early end)."""
+        return None
+
+    @abc.abstractmethod
+    def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
+        """Per-simulation fitness (B,) and details (each (B,))."""
+
+    @abc.abstractmethod
+    def report(self, details: dict) -> dict:
+        """The post-evaluation figures from one individual's details (each (T,)); has `headline`."""
+
+    def initial_curriculum(self) -> dict:
+        return {}
+
+    def next_curriculum(self, curriculum: dict, fitness: np.ndarray, per_trial: np.ndarray, details: dict) -> dict:
+        """The curriculum after a generation scored fitness (P,), per_trial and details (P, T)."""
+        return curriculum
+
+    def scripted_controller(self, experiment, trials: dict):
+        """A hand-written controller that does the task (tests, benchmarks), or None."""
+        return None
+
+
+# -- algorithm ------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class AlgorithmConfig(ComponentConfig):
+    generations: int = 1000
+    weight_range: float = 5.0  # parameters lie in [-weight_range, weight_range]
+
+
+class Algorithm(Component, abc.ABC):
+    """Ask/tell over an explicit state value (as evosax does).
+
+    A state is a dict of numpy arrays and JSON-able values, stored as it is in
+    checkpoint.npz: `init` makes the first, `ask` and `tell` return the next. Every state
+    holds `best_params` (the best individual of the last generation told, or None) and
+    `best_fitness`. Parameters lie in [-weight_range, weight_range]; higher fitness is better.
+    """
+
+    Config = AlgorithmConfig
+
+    def __init__(self, cfg, num_parameters: int):
+        super().__init__(cfg)
+        self.num_parameters = num_parameters
+
+    @staticmethod
+    def validate(cfg) -> None:
+        """Raise a FarsaError for settings out of range (called at compile time)."""
+        from .errors import require
+
+        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
+        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
+
+    @abc.abstractmethod
+    def init(self, seed: np.random.SeedSequence) -> dict:
+        """The state before the first generation."""
+
+    @abc.abstractmethod
+    def ask(self, state: dict) -> tuple[np.ndarray, dict]:
+        """(P, n) parameters to evaluate, and the state that awaits their fitness."""
+
+    @abc.abstractmethod
+    def tell(self, state: dict, fitness: np.ndarray) -> dict:
+        """The state after the asked individuals scored fitness (P,)."""
+
+    def describe(self) -> dict:
+        return {"name": self.name, "generations": self.cfg.generations}
+
+
+# the base each registered kind must derive from
+BASES = {"robot": Robot, "sensor": Sensor, "actuator": Actuator, "network": Network, "neuron": Neuron,
+         "algorithm": Algorithm, "task": Task, "engine": Engine}

@@ -1,0 +1,75 @@
+"""The step loop: P individuals on T trials, as one batch of simulations.
+
+Driven only by the interfaces of farsa.interfaces: the task starts, records, ends early
+(`still_running`) and scores; the network runs the team (one row per robot); the
+simulation batch steps the ones still running.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .interfaces import Network, Simulation, Task, Team
+
+
+def _slices(devices) -> list[slice]:
+    slices, start = [], 0
+    for device in devices:
+        slices.append(slice(start, start + device.size))
+        start += device.size
+    return slices
+
+
+class Rollout:
+    def __init__(self, task: Task, sensors: list, actuators: list, network: Network, team: Team, qpos0: np.ndarray):
+        self.task, self.sensors, self.actuators, self.network, self.team = task, sensors, actuators, network, team
+        self.qpos0 = qpos0
+        self.sensor_slices, self.actuator_slices = _slices(sensors), _slices(actuators)
+        self._inputs = None
+
+    def run(self, sim: Simulation, params: np.ndarray, trials: dict, curriculum: dict, controller=None, observer=None):
+        """Returns fitness per individual (P,), per trial (P, T), the task's details (each (P, T)),
+        and the simulation steps run (early-ended ones not counted).
+
+        controller, if given, replaces the network: a callable from (step, sensor values
+        (rows, n_in)) to motor commands (rows, n_out); params is then one placeholder row.
+        observer, if given, is called as observer(step, sim, inputs, outputs) once before
+        the first step (step -1, outputs None) and after every step.
+        """
+        task = self.task
+        individuals, count = len(params), len(next(iter(trials.values())))
+        nsim = individuals * count
+        rows = nsim * self.team.robots  # one network row per robot; a world's robots are consecutive
+        if self._inputs is None or len(self._inputs) != rows:
+            self._inputs = np.zeros((rows, self.network.n_in))
+        inputs = self._inputs
+        sim.reset(self.qpos0)
+        task.reset(sim, trials, individuals)
+        sim.forward()
+        for device in (*self.sensors, *self.actuators):
+            device.reset(sim)
+        if controller is None:
+            self.network.load_team(params, self.team, count)
+        active, steps_run = None, 0  # active: the simulations still running; None: all
+        if observer is not None:
+            observer(-1, sim, inputs, None)
+        for step in range(task.trial_steps):
+            for sensor, sl in zip(self.sensors, self.sensor_slices):
+                sensor.read(sim, inputs[:, sl])
+            outputs = controller(step, inputs) if controller is not None else self.network.step_team(inputs)
+            for actuator, sl in zip(self.actuators, self.actuator_slices):
+                actuator.write(sim, outputs[:, sl])
+            sim.step(active)
+            task.step(sim, step)
+            steps_run += nsim if active is None else len(active)
+            if observer is not None:
+                observer(step, sim, inputs, outputs)
+            active = task.still_running(sim, step)
+            if active is not None and len(active) == 0:
+                break
+        per_trial, details = task.score(sim, trials, curriculum)
+        per_trial[sim.failed | ~np.isfinite(per_trial)] = task.worst_trial_fitness
+        per_trial = per_trial.reshape(individuals, count)
+        details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
+        details["unstable"] = sim.failed.reshape(individuals, count).copy()
+        return per_trial.sum(axis=1), per_trial, details, steps_run
