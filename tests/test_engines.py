@@ -11,8 +11,9 @@ REACH = ["+robot=icub", "+task=reach", "task.trials=24"]
 
 def test_kinematic_frames_match_mujoco_for_any_joint_angles():
     experiment = farsa.compile(farsa.compose(REACH))
-    model, engine = experiment.model, experiment.engine
-    engine.start(model, 64)
+    model = experiment.model
+    engine = experiment.engine.start(model, 64)
+    assert type(engine).__name__ == "KinematicSimulation"
     rng = np.random.default_rng(3)
     engine.qpos[:] = rng.uniform(model.jnt_range[:, 0], model.jnt_range[:, 1], size=(64, model.nq))
     engine.mocap_pos[:] = rng.normal(size=engine.mocap_pos.shape)
@@ -29,7 +30,7 @@ def test_engines_agree_on_targets_and_palm_positions():
     dynamic = farsa.compile(farsa.compose(REACH + ["task.encoding=steady", "engine=dynamic"]))
     np.testing.assert_allclose(kinematic.task.reachable_targets, dynamic.task.reachable_targets, atol=1e-12)
     params = np.random.default_rng(0).uniform(-5, 5, (4, 46))
-    trials = kinematic.task.training_trials(np.random.default_rng(1))
+    trials = kinematic.training_trials(np.random.default_rng(1))
     _, _, k = kinematic.evaluate(params, trials)
     _, _, d = dynamic.evaluate(params, trials)
     # ideal servos against servos with 5 ms physics: the final palms agree to a few millimetres
@@ -49,7 +50,7 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
     results = []
     for steps in (0, 10):
         experiment = farsa.compile(farsa.compose(REACH + [f"engine={engine}", f"task.settle.steps={steps}", "task.duration_s=3"]))
-        _, per_trial, details = experiment.evaluate(None, experiment.task.training_trials(np.random.default_rng(0)),
+        _, per_trial, details = experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)),
                                                     controller=restless)
         results.append((per_trial, details["distance"], experiment.steps_run))
     np.testing.assert_array_equal(results[0][0], results[1][0])
@@ -59,5 +60,5 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
 def test_early_end_stops_trials_that_settle():
     experiment = farsa.compile(farsa.compose(REACH + ["task.duration_s=3"]))
     hold = lambda step, inputs: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
-    experiment.evaluate(None, experiment.task.training_trials(np.random.default_rng(0)), controller=hold)
+    experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=hold)
     assert experiment.steps_run == 24 * 10  # 10 still steps, then every trial ended

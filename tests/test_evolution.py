@@ -10,21 +10,22 @@ QUICK = ["+robot=icub", "+task=reach", "task.trials=12", "task.duration_s=3"]
 
 
 def test_gene_decoding_and_mutation_rate():
-    ga = SteadyStateGA(SteadyStateConfig(parents=20, mutation_rate=0.05), 1000, np.random.SeedSequence(0))
+    ga = SteadyStateGA(SteadyStateConfig(parents=20, mutation_rate=0.05), 1000)
+    state = ga.init(np.random.SeedSequence(0))
     np.testing.assert_allclose(ga.decode(np.array([0, 255, 51], dtype=np.uint8)), [5.0, -5.0, 3.0])
-    mutated = ga.mutate(ga.parents)
-    flipped = np.unpackbits(mutated ^ ga.parents).mean()
+    _, asked = ga.ask(state)
+    flipped = np.unpackbits(asked["offspring"] ^ state["parents"]).mean()
     assert flipped == pytest.approx(0.05, abs=0.003)
 
 
 def test_offspring_that_beat_parents_replace_the_worst_parents():
-    ga = SteadyStateGA(SteadyStateConfig(parents=4), 3, np.random.SeedSequence(1))
-    ga.ask()
-    parents, offspring = ga.parents.copy(), ga.offspring.copy()
+    ga = SteadyStateGA(SteadyStateConfig(parents=4), 3)
+    _, asked = ga.ask(ga.init(np.random.SeedSequence(1)))
+    parents, offspring = asked["parents"], asked["offspring"]
     # parent fitness 10, 1, 5, 3; offspring 4, 0, 7, 2: offspring 2 and 0 beat parents 3 and 1
-    ga.tell(np.array([10, 1, 5, 3, 4, 0, 7, 2], dtype=float))
-    np.testing.assert_array_equal(ga.parents, np.stack([parents[0], offspring[2], parents[2], offspring[0]]))
-    assert ga.best_fitness == 10
+    told = ga.tell(asked, np.array([10, 1, 5, 3, 4, 0, 7, 2], dtype=float))
+    np.testing.assert_array_equal(told["parents"], np.stack([parents[0], offspring[2], parents[2], offspring[0]]))
+    assert told["best_fitness"] == 10 and "offspring" not in told
 
 
 @pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])

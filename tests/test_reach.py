@@ -59,29 +59,30 @@ def test_fitness_is_equation_2_and_incremental_threshold():
     experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.incremental=true", "task.duration_s=0.2",
                                               "task.trials=4"]))
     task = experiment.task
-    assert task.threshold == pytest.approx(0.05)
-    start_palm = experiment.task.palm_positions(experiment, {j: np.array([v]) for j, v in task.cfg.posture.items()})[0]
+    curriculum = task.initial_curriculum()
+    assert curriculum == {"threshold_m": pytest.approx(0.05)}
+    start_palm = experiment.task.palm_positions(experiment.view, {j: np.array([v]) for j, v in task.cfg.posture.items()})[0]
     offsets = np.array([[0.0, 0.0, 0.03], [0.0, 0.08, 0.0], [0.2, 0.0, 0.0], [0.0, 0.0, 0.0]])
     hold = lambda step, x: np.full((len(x), 6), 0.5)  # zero velocity: the palm stays put
-    _, per_trial, details = experiment.evaluate(None, {"targets": start_palm + offsets}, controller=hold)
+    _, per_trial, details = experiment.evaluate(None, {"targets": start_palm + offsets}, controller=hold, curriculum=curriculum)
     distance = np.linalg.norm(offsets, axis=1)
     np.testing.assert_allclose(details["distance"][0], distance, atol=1e-6)
     expected = np.exp(-distance / 0.04)
     expected[distance < 0.05] = 1.0  # inside the incremental threshold: the maximum
     np.testing.assert_allclose(per_trial[0], expected, atol=1e-6)
 
-    task.end_generation(None, np.full((1, 4), 0.7), {})  # mean trial fitness 0.7 > 0.6: shrink 20 %
-    assert task.threshold == pytest.approx(0.04)
-    task.end_generation(None, np.full((1, 4), 0.5), {})
-    assert task.threshold == pytest.approx(0.04)
-    task.threshold = 0.011
-    task.end_generation(None, np.ones((1, 4)), {})  # 0.0088 < 1 cm: set to 0
-    assert task.threshold == 0.0
+    shrunk = task.next_curriculum(curriculum, None, np.full((1, 4), 0.7), {})  # mean trial fitness 0.7 > 0.6: shrink 20 %
+    assert shrunk["threshold_m"] == pytest.approx(0.04) and curriculum["threshold_m"] == pytest.approx(0.05)
+    assert task.next_curriculum(shrunk, None, np.full((1, 4), 0.5), {}) == shrunk
+    assert task.next_curriculum({"threshold_m": 0.011}, None, np.ones((1, 4)), {}) == {"threshold_m": 0.0}  # 0.0088 < 1 cm: 0
+    # the same palms without the threshold: eq. 2 alone
+    _, plain, _ = experiment.evaluate(None, {"targets": start_palm + offsets}, controller=hold, curriculum={"threshold_m": 0.0})
+    np.testing.assert_allclose(plain[0], np.exp(-distance / 0.04), atol=1e-6)
 
 
 def test_unsteady_sensor_sees_palm_relative_offset(reach_experiment):
     experiment = reach_experiment
-    palm = experiment.task.palm_positions(experiment, {j: np.array([v]) for j, v in experiment.task.cfg.posture.items()})[0]
+    palm = experiment.task.palm_positions(experiment.view, {j: np.array([v]) for j, v in experiment.task.cfg.posture.items()})[0]
     seen = []
 
     def record(step, inputs):

@@ -87,7 +87,7 @@ def test_each_fitness_component_matches_a_hand_computed_value(grasp_experiment):
     task = grasp_experiment.task
     balls = np.array([[-0.25, 0.0, task.cfg.table_top + task.cfg.ball_radius], [-0.30, 0.10, task.cfg.table_top + task.cfg.ball_radius]])
     _, per_trial, details = scripted_grasp(grasp_experiment, balls)
-    recorded = (task.distance, task.palm_contact, task.extension, task.digits_touching)  # the last trajectory
+    recorded = (task.distance, task.palm_contact, task.extension_steps, task.digits_touching)  # the last trajectory
     for i in range(2):
         expected = _by_hand(recorded[0][i], recorded[1][i], recorded[2][i], recorded[3][i], details["o_z"][0, i])
         for key, value in expected.items():
@@ -105,15 +105,16 @@ def test_each_fitness_component_matches_a_hand_computed_value(grasp_experiment):
 def test_curriculum_raises_the_trial_count_with_success():
     experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"]))
     task = experiment.task
-    assert task.trials == 4 and task.curriculum_state() == {"trials": 4, "curriculum_level": 0}
-    task.end_generation(None, None, {"success": np.array([[1, 0, 0, 0], [1, 1, 0, 0]], float)})  # 50 %: up
-    assert task.trials == 8
-    task.end_generation(None, None, {"success": np.array([[1, 1, 1, 1, 0, 0, 0, 0]], float)})  # 50 % < 60 %
-    assert task.trials == 8
-    assert len(task.training_trials(np.random.default_rng(0))["ball"]) == 8
+    curriculum = task.initial_curriculum()
+    assert curriculum == {"trials": 4, "curriculum_level": 0}
+    curriculum = task.next_curriculum(curriculum, None, None, {"success": np.array([[1, 0, 0, 0], [1, 1, 0, 0]], float)})  # 50 %: up
+    assert curriculum["trials"] == 8
+    curriculum = task.next_curriculum(curriculum, None, None, {"success": np.array([[1, 1, 1, 1, 0, 0, 0, 0]], float)})  # < 60 %
+    assert curriculum == {"trials": 8, "curriculum_level": 1}
+    assert len(experiment.training_trials(np.random.default_rng(0), curriculum)["ball"]) == 8
     for _ in range(10):
-        task.end_generation(None, None, {"success": np.ones((1, task.trials))})
-    assert task.trials == 28
+        curriculum = task.next_curriculum(curriculum, None, None, {"success": np.ones((1, curriculum["trials"]))})
+    assert curriculum == {"trials": 28, "curriculum_level": 6}
 
 
 def test_two_generation_run_writes_a_valid_log(tmp_path):

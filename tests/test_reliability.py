@@ -120,7 +120,7 @@ def test_a_torn_log_is_read_and_recovered(tmp_path):
 def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
     experiment = _small_reach(engine, 6, 2)
     params = np.random.default_rng(0).uniform(-5, 5, (3, 46))
-    trials = experiment.task.training_trials(np.random.default_rng(1))
+    trials = experiment.training_trials(np.random.default_rng(1))
     _, clean, _ = experiment.evaluate(params, trials)
     step = experiment.network.step
 
@@ -158,7 +158,7 @@ def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
 def test_results_do_not_depend_on_the_batch(engine):
     experiment = _small_reach(engine, 10, 3)
     params = np.random.default_rng(0).uniform(-5, 5, (6, 46))
-    trials = experiment.task.training_trials(np.random.default_rng(1))
+    trials = experiment.training_trials(np.random.default_rng(1))
     together = experiment.evaluate(params, trials)[0]
     alone = np.array([experiment.evaluate(params[i:i + 1], trials)[0][0] for i in range(6)])
     split = np.concatenate([experiment.evaluate(params[:2], trials)[0], experiment.evaluate(params[2:], trials)[0]])

@@ -5,7 +5,7 @@ import pytest
 from omegaconf import open_dict
 
 import farsa
-from farsa.errors import FarsaError, MissingPartsError
+from farsa.errors import ConfigKeyError, FarsaError, MissingPartsError
 
 from conftest import ROOT, run_farsa
 
@@ -29,7 +29,7 @@ def experiment(robot, *overrides, quiet=True, extra_sensors=()):
 
 def place(exp, robots, props=None):
     """Trials with the robots at (x, y, yaw) and the props at (x, y) (default: far away)."""
-    trials = exp.task.training_trials(np.random.default_rng(0))
+    trials = exp.training_trials(np.random.default_rng(0))
     trials["robots"] = np.array([robots], dtype=float)
     trials["props"] = np.array([props if props is not None else [[1.3, 1.3 - 0.2 * i] for i in range(trials["props"].shape[1])]],
                                dtype=float).reshape(1, -1, 2)
@@ -54,13 +54,13 @@ def drive(exp, trials, wheels, others=0.5, steps=None):
 
 def pose(exp, robot=0):
     adr = exp.task.root_adr[robot]
-    q = exp.engine.qpos[0]
+    q = exp.simulation.qpos[0]
     return q[adr], q[adr + 1], np.degrees(2 * np.arctan2(q[adr + 6], q[adr + 3]))
 
 
 def columns(exp, sensor_name):
     """The input columns of the first sensor with this name."""
-    for sensor, sl in zip(exp.sensors, exp.sensor_slices):
+    for sensor, sl in zip(exp.sensors, exp.rollout.sensor_slices):
         if sensor.name == sensor_name:
             return sl
     raise KeyError(sensor_name)
@@ -249,7 +249,7 @@ def test_the_marxbot_gripper_holds_another_robot(grip):
         out[0, :2] = 0.8 if step < 30 else 0.2
         out[:, 2] = 1.0 if grip else 0.0
         if step == 30:
-            positions.append(exp.engine.qpos[0, exp.task.root_adr[1]])
+            positions.append(exp.simulation.qpos[0, exp.task.root_adr[1]])
         return out
 
     positions = []
@@ -260,7 +260,7 @@ def test_the_marxbot_gripper_holds_another_robot(grip):
         return push_then_pull(step, inputs)
 
     _, per_trial, _ = exp.evaluate(None, trials, controller=logged)
-    pulled = positions[0] - exp.engine.qpos[0, exp.task.root_adr[1]]  # how far robot 1 came back with robot 0
+    pulled = positions[0] - exp.simulation.qpos[0, exp.task.root_adr[1]]  # how far robot 1 came back with robot 0
     traction = np.array(drive_log)[45]  # 1.5 s into backing off: (robots, forward/left)
     if grip:
         assert pulled > 0.2 and per_trial[0, 0] > 0.3  # robot 0 held it for most of the trial
@@ -273,18 +273,23 @@ def test_the_marxbot_gripper_holds_another_robot(grip):
 
 
 def test_an_icub_task_on_a_wheeled_robot_says_what_the_robot_lacks():
+    with pytest.raises(ConfigKeyError, match="task 'reach' has no preset for robot 'khepera'; it runs on: icub"):
+        farsa.compose(["+robot=khepera", "+task=reach"])
+    with pytest.raises(ConfigKeyError, match="task 'discrimination' has no preset for robot 'icub'; it runs on: khepera"):
+        farsa.compose(["+robot=icub", "+task=discrimination"])
+    # a preset's robot swapped by hand: the compiler names what the robot lacks
     with pytest.raises(MissingPartsError, match="task 'reach' needs joints that robot 'khepera' lacks: l_elbow"):
-        farsa.compile(farsa.compose(["+robot=khepera", "+task=reach"]))
+        farsa.compile(farsa.compose(["+experiment=icub_reach", "robot=khepera"]))
     with pytest.raises(MissingPartsError, match="task 'discrimination' needs joints that robot 'icub' lacks: left_wheel, right_wheel"):
-        farsa.compile(farsa.compose(["+robot=icub", "+task=discrimination"]))
+        farsa.compile(farsa.compose(["+experiment=khepera_discrimination", "robot=icub"]))
 
 
 def test_clones_share_one_genome_and_the_world_is_scored_once():
     exp = experiment("marxbot", "task.trials=2", "task.duration_s=1")
     params = np.random.default_rng(0).uniform(-5, 5, (3, exp.num_parameters))
-    trials = exp.task.training_trials(np.random.default_rng(1))
+    trials = exp.training_trials(np.random.default_rng(1))
     fitness, per_trial, _ = exp.evaluate(params, trials)
-    assert per_trial.shape == (3, 2) and exp._inputs.shape[0] == 3 * 2 * 4
+    assert per_trial.shape == (3, 2) and exp.rollout._inputs.shape[0] == 3 * 2 * 4
     # an individual's result does not depend on who shares the batch
     alone, _, _ = exp.evaluate(params[1:2], trials)
     assert alone[0] == pytest.approx(fitness[1], abs=1e-12)
@@ -293,7 +298,8 @@ def test_clones_share_one_genome_and_the_world_is_scored_once():
 def evolved_against_first_generation(robot, overrides, seed):
     """(best first-generation genome, evolved champion): fitness on the same post-evaluation trials."""
     exp = farsa.compile(farsa.compose(EXAMPLES[robot] + overrides + [f"seed={seed}", "engine.threads=1"]))
-    first = exp.make_algorithm(np.random.SeedSequence(seed, spawn_key=(0,))).ask()  # generation 1's genomes
+    algorithm = exp.make_algorithm()
+    first, _ = algorithm.ask(algorithm.init(np.random.SeedSequence(seed, spawn_key=(0,))))  # generation 1's genomes
     result = exp.evolve(post_evaluate=False)
     trials = exp.task.post_evaluation_trials()
     return exp.evaluate(first, trials)[0].max(), exp.evaluate(result["best_params"], trials)[0][0], result["history"]
@@ -346,7 +352,7 @@ def test_kinematic2d_is_bit_identical_at_any_thread_count():
     for threads in (1, 2):
         exp = farsa.compile(farsa.compose(EXAMPLES["epuck"] + ["task.trials=3", "task.duration_s=5", f"engine.threads={threads}"]))
         params = np.random.default_rng(0).uniform(-5, 5, (4, exp.num_parameters))
-        per_trial = exp.evaluate(params, exp.task.training_trials(np.random.default_rng(1)))[1]
-        results.append((per_trial, exp.engine.qpos.copy()))
+        per_trial = exp.evaluate(params, exp.training_trials(np.random.default_rng(1)))[1]
+        results.append((per_trial, exp.simulation.qpos.copy()))
     assert np.array_equal(results[0][0], results[1][0]) and results[0][0].any()
     assert np.array_equal(results[0][1], results[1][1])

@@ -3,9 +3,11 @@
 `export` walks a live CMAEvolutionStrategy's attributes, recursing into pycma's own
 classes, and keeps the arrays, numbers, strings and lists of them; `load` writes them back
 into a fresh strategy built with the same options (the template). Skipped are what the
-constructor sets once and never changes (options, strategy parameters, transformations)
-and what is not state (loggers, timers, bound functions). pycma draws from NumPy's
-global RandomState, whose state goes with it.
+constructor sets once and never changes (options, the genotype-phenotype map, the
+bounds) and what is not state (loggers, timers, caches, bound functions); the strategy
+parameters are kept, since the first tell finalises their negative weights. pycma draws
+from NumPy's global RandomState, whose state goes with it. tests/test_contracts.py
+checks that a run resumed from a checkpoint asks exactly what an uninterrupted one does.
 """
 
 from __future__ import annotations
@@ -14,20 +16,23 @@ import copy
 
 import numpy as np
 
-SKIP = frozenset({"opts", "inopts", "inputargs", "logger", "timer", "sp", "sp0", "gp", "boundary_handler", "const",
+SKIP = frozenset({"opts", "inopts", "inputargs", "logger", "timer", "gp", "boundary_handler", "const",
                   "more_to_write", "_stopdict", "callbackstop", "adapt_sigma._es_opts", "sm._parameters",
                   "sigma_vec._parameters", "_round_integer_variables",
                   "_tell2_args"})  # _tell2_args: the last tell's arguments, kept for debugging only
-ARRAY_LIST, SCALAR = "#arrays", "#scalar"  # key suffixes: a list of arrays, a numpy scalar
+# key suffixes: a list of arrays; a numpy scalar; a list of floats, some of them numpy's (the mask
+# says which: arithmetic on np.float64 and on float can differ in the last bit, as pow does)
+ARRAY_LIST, SCALAR, FLOATS, NUMPY_MASK, ITEMS = "#arrays", "#scalar", "#floats", "#numpy", "#items"
 
 
 def _json(value) -> bool:
-    if value is None or isinstance(value, (bool, int, float, str)):
+    """A value JSON keeps as it is (exact types: pycma's dict and list subclasses carry state of their own)."""
+    if value is None or isinstance(value, (bool, int, float, str)):  # np.float64 is a float
         return True
-    if isinstance(value, list):
+    if type(value) is list:
         return all(_json(v) for v in value)
-    if isinstance(value, dict):
-        return all(isinstance(k, str) and _json(v) for k, v in value.items())
+    if type(value) is dict:
+        return all(type(k) is str and _json(v) for k, v in value.items())
     return False
 
 
@@ -42,11 +47,17 @@ def export(obj, prefix: str = "") -> dict:
             out[path] = value.copy()
         elif isinstance(value, np.generic):
             out[path + SCALAR] = np.asarray(value)
+        elif type(value) is list and value and all(isinstance(v, float) for v in value) \
+                and any(isinstance(v, np.generic) for v in value):
+            out[path + FLOATS] = np.array(value, dtype=np.float64)
+            out[path + NUMPY_MASK] = np.array([isinstance(v, np.generic) for v in value])
         elif _json(value):
             out[path] = copy.deepcopy(value)  # pycma goes on changing its own lists and dicts
-        elif isinstance(value, list) and all(isinstance(v, np.ndarray) for v in value):
+        elif type(value) is list and all(isinstance(v, np.ndarray) for v in value):
             out[path + ARRAY_LIST] = np.array(value) if value else np.zeros(0)
         elif type(value).__module__.startswith("cma"):
+            if isinstance(value, list):  # a list of pycma's own (recombination weights): its items too
+                out[path + ITEMS] = [float(v) for v in value]
             out |= export(value, path + ".")
         else:
             raise TypeError(f"pycma state {path}: cannot store a {type(value).__name__} without pickle")
@@ -56,7 +67,18 @@ def export(obj, prefix: str = "") -> dict:
 def load(obj, state: dict) -> None:
     """Write an export back into obj (a fresh strategy with the same options)."""
     for path, value in state.items():
-        if path.endswith(SCALAR):
+        if path.endswith(NUMPY_MASK):
+            continue
+        if path.endswith(ITEMS):
+            target = obj
+            for part in path[: -len(ITEMS)].split("."):
+                target = getattr(target, part)
+            target[:] = value
+            continue
+        if path.endswith(FLOATS):
+            mask = state[path[: -len(FLOATS)] + NUMPY_MASK]
+            path, value = path[: -len(FLOATS)], [np.float64(v) if m else float(v) for v, m in zip(value, mask)]
+        elif path.endswith(SCALAR):
             path, value = path[: -len(SCALAR)], np.asarray(value)[()]
         elif path.endswith(ARRAY_LIST):
             path, value = path[: -len(ARRAY_LIST)], [np.array(v) for v in value]
