@@ -105,7 +105,7 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
     from .config import resolved_yaml
     from .runread import RunRecord
 
-    _, meta = load(run_dir)
+    meta = load(run_dir)
     before = _flatten(OmegaConf.to_container(OmegaConf.create(meta["config"])))
     now = _flatten(OmegaConf.to_container(OmegaConf.create(resolved_yaml(cfg))))
     changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k)
@@ -114,9 +114,12 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
         shown = ", ".join(f"{k} ({before.get(k)!r} -> {now.get(k)!r})" for k in changed[:4])
         raise FarsaError(f"cannot resume {run_dir}: the config differs on {shown}; only "
                          f"{', '.join(RESUMABLE_CHANGES[:1] + RESUMABLE_CHANGES[2:3])} may change")
-    done = meta["generation"] + 1
-    if done >= int(cfg.algorithm.generations) and RunRecord(run_dir).post_evaluation is not None:
+    done, wanted = meta["generation"] + 1, int(cfg.algorithm.generations)
+    if done >= wanted and RunRecord(run_dir).post_evaluation is not None:
         raise FarsaError(f"{run_dir} already finished {done} generations; raise algorithm.generations to go on")
+    if done > wanted:
+        raise FarsaError(f"{run_dir} has already run {done} generations; algorithm.generations={wanted} would end it "
+                         f"in the past: give {done} or more")
 
 
 def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:

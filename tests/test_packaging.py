@@ -47,6 +47,11 @@ def test_from_a_wheel_install(tmp_path):
                                capture_output=True, text=True)
     assert installed.returncode == 0, installed.stderr
     assert (target / "farsa" / "conf" / "task" / "reach.yaml").is_file()
+    assert (target / "farsa" / "conf" / "experiment" / "icub_reach_grasp.yaml").is_file()
+    for folder in ("farsa", "components", "robots"):  # every package of the checkout, found without a list
+        for package in (ROOT / folder).rglob("__init__.py"):
+            inside = package.parent.relative_to(ROOT / folder)
+            assert (target / "farsa" / ("" if folder == "farsa" else folder) / inside / "__init__.py").is_file(), package
     env = {"PYTHONPATH": str(target)}
     assert str(target / "farsa" / "conf") in _where(tmp_path, env)
     result = run_farsa(COMPILE, cwd=tmp_path, env=env)

@@ -150,7 +150,9 @@ def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
     assert run_farsa(RUN[:-1] + ["algorithm=cmaes", "algorithm.generations=2", f"hydra.run.dir={run_dir}"],
                      cwd=tmp_path).returncode == 0
     with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as stored:  # raises on an object array
-        assert stored["fitness_history"].shape == (2, 40)
+        arrays = {name: stored[name] for name in stored.files}  # every array loads without pickle
+    # the algorithm's state itself, not a history to replay: pycma's covariance over the 46 parameters
+    assert arrays["algorithm/es/sm.C"].shape == (46, 46) and not any("history" in name for name in arrays)
     assert b"\x80\x04\x95" not in (run_dir / "run.mcap").read_bytes()  # no pickle protocol-4 frames
 
 
