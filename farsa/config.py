@@ -47,7 +47,8 @@ def with_preset(overrides: list[str]) -> list[str]:
 
     A preset (conf/experiment/R_T.yaml) selects the robot and the task, wires the task to
     the robot (joint, site and device names) and sets the experiment's defaults (engine,
-    network, algorithm). Anything else given on the command line still wins.
+    network, algorithm). Anything else given on the command line still wins. A task with
+    no preset at all carries its own wiring and runs as it is.
     """
     known = groups()
     parsed = OverridesParser.create().parse_overrides(list(overrides))
@@ -66,8 +67,8 @@ def with_preset(overrides: list[str]) -> list[str]:
         for robot in chosen["robot"]:
             if preset_name(robot, task) not in known.get(PRESET_GROUP, []):
                 supported = robots_for(task, known)
-                if task not in known.get("task", []) or robot not in known.get("robot", []):
-                    return list(overrides)  # an unknown name: _check_group_choices says which
+                if task not in known.get("task", []) or robot not in known.get("robot", []) or not supported:
+                    return list(overrides)  # an unknown name (_check_group_choices says which), or no presets
                 raise ConfigKeyError(
                     f"task '{task}' has no preset for robot '{robot}'; it runs on: {', '.join(supported) or 'no robot yet'} "
                     f"(add conf/{PRESET_GROUP}/{preset_name(robot, task)}.yaml to wire it to {robot})")

@@ -290,6 +290,12 @@ class Network(Component, abc.ABC):
     def step(self, sensors: np.ndarray) -> np.ndarray:
         """(G * copies, n_in) sensor values, network by network -> (G * copies, n_out) motor commands."""
 
+    def describe(self) -> dict:
+        """The layers (sizes and neuron types) and the parameter blocks, as `action=compile` prints them."""
+        return {"name": self.name, "layers": [{"layer": "sensors", "size": self.n_in, "neuron": "input"},
+                                              {"layer": "motors", "size": self.n_out, "neuron": "?"}],
+                "parameters": {"evolved": self.num_parameters}, "num_parameters": self.num_parameters}
+
     def hidden_state(self, row: int) -> np.ndarray:
         """The internal neurons' outputs on one row (replays and plots); none by default."""
         return np.zeros(0)

@@ -14,7 +14,7 @@ from .errors import FarsaError, UnknownComponentError, closest
 
 KINDS = ("robot", "sensor", "actuator", "network", "neuron", "algorithm", "task", "engine")
 ENTRY_POINT_GROUP = "farsa.components"
-BUILTIN_PACKAGES = ("farsa.engines", "farsa.components", "farsa.robots")
+BUILTIN_PACKAGES = ("farsa.components", "farsa.robots")
 
 _components: dict[str, dict[str, type]] = {kind: {} for kind in KINDS}
 _loaded = False

@@ -22,10 +22,11 @@ import mujoco
 import numba
 import numpy as np
 
-from ..interfaces import ComponentConfig, Engine
-from ..errors import FarsaError, require
-from ..registry import register
-from . import ArraySimulation, numba_threads, running
+from farsa.errors import FarsaError, require
+from farsa.interfaces import ComponentConfig, Engine
+from farsa.registry import register
+
+from ._batch import ArraySimulation, numba_threads, running
 
 
 @dataclasses.dataclass

@@ -14,10 +14,11 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from ..interfaces import ComponentConfig, Engine, Simulation
-from ..errors import FarsaError, require
-from ..registry import register
-from . import running
+from farsa.errors import FarsaError, require
+from farsa.interfaces import ComponentConfig, Engine, Simulation
+from farsa.registry import register
+
+from ._batch import running
 
 
 # MuJoCo's warnings that a simulation has gone numerically bad (NaN, Inf or huge values)

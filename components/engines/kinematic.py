@@ -19,10 +19,11 @@ import mujoco
 import numba
 import numpy as np
 
-from ..interfaces import ComponentConfig, Engine
-from ..errors import FarsaError, require
-from . import ArraySimulation, numba_threads, running
-from ..registry import register
+from farsa.errors import FarsaError, require
+from farsa.interfaces import ComponentConfig, Engine
+from farsa.registry import register
+
+from ._batch import ArraySimulation, numba_threads, running
 
 
 @dataclasses.dataclass

@@ -1,10 +1,10 @@
-"""Engines: what advances a batch of simulations by one control step (farsa.interfaces.Engine)."""
+"""What the engines share: skipping failed simulations, numba's threads, batches in arrays of their own."""
 
 import numba
 import numpy as np
 
-from ..errors import FarsaError
-from ..interfaces import Simulation
+from farsa.errors import FarsaError
+from farsa.interfaces import Simulation
 
 
 def running(ids, failed: np.ndarray):

@@ -1,0 +1,1 @@
+"""Built-in engines: how a batch of simulations advances (farsa.interfaces.Engine)."""
