@@ -87,6 +87,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         first_start = RunRecord(run_dir).start_ns if resume else None
         runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
         replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)
+        replays.best = max((h["best"] for h in history), default=-np.inf)  # a resumed run's replays: as if never stopped
     result = {}
     try:
         with _stop_on_signals() as received:

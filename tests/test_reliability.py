@@ -50,19 +50,44 @@ def uninterrupted(tmp_path_factory):
     return _trajectory(where / "run")
 
 
-def test_kill_9_anywhere_then_resume_is_bit_identical(tmp_path, uninterrupted):
+def _records(run_dir):
+    """Every generation's record (wall time aside) and the final genome."""
+    run = open_run(run_dir)
+    return run.generations.drop(columns=["wall_s"]).to_dict("records"), run.best_genome()
+
+
+# the GA on the kinematic engine; CMA-ES on MuJoCo physics with a curriculum that moves every generation
+KILLED = {
+    "steady_state-kinematic": (RUN, 7),
+    "cmaes-dynamic-curriculum": (["+robot=icub", "+task=reach_grasp", "algorithm=cmaes", "algorithm.population=6",
+                                  "algorithm.generations=7", "task.trial_steps=12", "task.hold_steps=2",
+                                  "task.curriculum.advance_at=[0,0,0,0,0,0]", "task.curriculum.trials=[1,2,3,4,5,6,7]"], 3),
+}
+
+
+@pytest.mark.parametrize("case", KILLED)
+def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
+    args, kill_after = KILLED[case]
+    whole = run_farsa(args + [f"hydra.run.dir={tmp_path / 'whole'}"], cwd=tmp_path)
+    assert whole.returncode == 0, whole.stderr[-2000:]
     run_dir = tmp_path / "run"
-    process = _start(RUN + [f"hydra.run.dir={run_dir}"], tmp_path)
-    _wait_for_generation(run_dir, random.Random().randint(2, 10), process)
-    time.sleep(random.Random().uniform(0.0, 0.3))  # mid-generation, or mid-checkpoint
+    process = _start(args + [f"hydra.run.dir={run_dir}"], tmp_path)
+    _wait_for_generation(run_dir, kill_after, process)
+    time.sleep(random.Random(case).uniform(0.0, 0.3))  # mid-generation, or mid-checkpoint; the same each run
     process.send_signal(signal.SIGKILL)
     process.wait()
-    assert len(open_run(run_dir).generations)  # the torn log is readable up to its last flush
-    resumed = run_farsa(RUN + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    done = len(open_run(run_dir).generations)  # the torn log is readable up to its last flush
+    assert done >= kill_after - 1
+    resumed = run_farsa(args + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
-    best, genome = _trajectory(run_dir)
-    assert best == uninterrupted[0]
-    np.testing.assert_array_equal(genome, uninterrupted[1])
+    records, genome = _records(run_dir)
+    expected, expected_genome = _records(tmp_path / "whole")
+    assert records == expected
+    np.testing.assert_array_equal(genome, expected_genome)
+    replays = [sorted(p.name for p in (d / "replays").glob("*.mcap")) for d in (run_dir, tmp_path / "whole")]
+    assert replays[0] == replays[1] and replays[0]
+    if "curriculum" in case:
+        assert [r["trials"] for r in records] == [2, 3, 4, 5, 6, 7, 7]  # it moved, through the kill
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
