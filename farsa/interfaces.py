@@ -89,7 +89,7 @@ class WorldView:
 
 
 class Component:
-    """A registered part: `Config` is its option schema, `kind` and `name` come from @register."""
+    """A registered component: `Config` is its option schema, `kind` and `name` come from @register."""
 
     Config: ClassVar[type] = ComponentConfig
     kind: ClassVar[str]
@@ -105,6 +105,29 @@ class Component:
 
     def describe(self) -> dict:
         return {"name": self.name}
+
+
+class WorldPart(Component):
+    """What goes into the world (a task or a device): the robot parts it names, what it
+    builds, and its look-ups in the compiled world."""
+
+    fields: ClassVar[tuple] = ()  # MjData fields read besides qpos/site_xpos (the engine must have them)
+
+    def required_joints(self) -> list[str]:
+        """Robot joints it needs (checked before anything is built)."""
+        return []
+
+    def required_sites(self) -> list[str]:
+        return []
+
+    def build(self, world) -> None:
+        """Add to the world MJCF: world.arena, world.robot (the copy being built), world.robots (every copy)."""
+
+    def build_spec(self, spec: mujoco.MjSpec, qualified: Callable[[str], str]) -> None:
+        """Add what dm_control's MJCF schema cannot say, on the whole world's MjSpec."""
+
+    def bind(self, world: WorldView) -> None:
+        """Look up model indices once, so the step loop does no name lookups."""
 
 
 # -- robot ----------------------------------------------------------------------------
@@ -141,35 +164,46 @@ class Robot(Component, abc.ABC):
 # -- devices --------------------------------------------------------------------------
 
 
-class Device(Component):
-    """A sensor or an actuator: `size` values per network row, each with a label."""
+class Device(WorldPart):
+    """A sensor or an actuator: `size` values per network row, each with a label. It builds
+    into each robot copy in turn."""
 
     Config = DeviceConfig
     size: int = 0
     labels: list[str]
-    fields: ClassVar[tuple] = ()  # MjData fields read besides qpos/site_xpos (the engine must have them)
-
-    def required_joints(self) -> list[str]:
-        """Robot joints this device needs (checked before anything is built)."""
-        return []
-
-    def required_sites(self) -> list[str]:
-        return []
-
-    def build(self, world) -> None:
-        """Add what the device needs to the world MJCF (world.arena, world.robot: the copy being built)."""
-
-    def build_spec(self, spec: mujoco.MjSpec, qualified: Callable[[str], str]) -> None:
-        """Add what dm_control's MJCF schema cannot say, on the whole world's MjSpec."""
-
-    def bind(self, world: WorldView) -> None:
-        """Look up model indices once, so read/write do no name lookups."""
 
     def reset(self, sim) -> None:
         """Called after the task reset each simulation to its start state."""
 
     def describe(self) -> dict:
         return {"name": self.name, "size": self.size, "labels": list(self.labels)}
+
+
+class _OnePerPart:
+    """For a device with one value per robot part its config lists, labelled by the part."""
+
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        self.labels = self.parts()
+        self.size = len(self.labels)
+
+
+class PerJoint(_OnePerPart):
+    """One value per joint of cfg.joints (the robot must have them)."""
+
+    def parts(self) -> list[str]:
+        return list(self.cfg.joints)
+
+    required_joints = parts
+
+
+class PerSite(_OnePerPart):
+    """One value per site of cfg.sites (the robot must have them)."""
+
+    def parts(self) -> list[str]:
+        return list(self.cfg.sites)
+
+    required_sites = parts
 
 
 class Sensor(Device, abc.ABC):
@@ -341,7 +375,7 @@ class TaskConfig(ComponentConfig):
     posture: Dict[str, float] = dataclasses.field(default_factory=dict)
 
 
-class Task(Component, abc.ABC):
+class Task(WorldPart, abc.ABC):
     """What the robots must do: the world's props, the devices, the trials and the fitness.
 
     Trials are a dict of arrays whose first axis is the trial. A curriculum is a plain
@@ -352,7 +386,6 @@ class Task(Component, abc.ABC):
     Config = TaskConfig
     trial_steps: int  # control steps of a whole trial
     worst_trial_fitness: ClassVar[float] = 0.0  # what an unstable simulation's trial scores
-    fields: ClassVar[tuple] = ()  # MjData fields the task reads (the engine must have them)
     headline: ClassVar[str]  # the key of `report` that is the task's main figure
 
     @property
@@ -365,21 +398,6 @@ class Task(Component, abc.ABC):
     @abc.abstractmethod
     def devices(self) -> tuple[list, list]:
         """The sensor entries and the actuator entries (config dicts with a `name`), in network order."""
-
-    def required_joints(self) -> list[str]:
-        return []
-
-    def required_sites(self) -> list[str]:
-        return []
-
-    def build(self, world) -> None:
-        """Add the task's props to world.arena (world.robots: every robot copy)."""
-
-    def build_spec(self, spec: mujoco.MjSpec, qualified: Callable[[str], str]) -> None:
-        """Add what dm_control's MJCF schema cannot say, on the whole world's MjSpec."""
-
-    def bind(self, world: WorldView) -> None:
-        """Look up model indices once."""
 
     @abc.abstractmethod
     def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:

@@ -7,7 +7,7 @@ from typing import Dict, List
 
 import numpy as np
 
-from farsa.interfaces import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig, PerJoint
 
 
 @dataclasses.dataclass
@@ -20,20 +20,12 @@ class JointServoConfig(DeviceConfig):
     kv: float = 5.0  # N·m·s/rad
 
 
-class JointServo(Actuator):
+class JointServo(PerJoint, Actuator):
     """Drives each joint's position servo toward a target that moves at bounded speed.
 
     The target, not the measured angle, is integrated, so the servo's lag under load
     never feeds back into the command.
     """
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size = len(cfg.joints)
-        self.labels = list(cfg.joints)
-
-    def required_joints(self) -> list[str]:
-        return list(self.cfg.joints)
 
     def build(self, world) -> None:
         for joint in self.cfg.joints:

@@ -25,10 +25,7 @@ class GripperConfig(DeviceConfig):
 
 @register("actuator", "gripper")
 class Gripper(Actuator):
-    """Provides `gripping`: whether each robot's gripper is on, (nsim, N) bool."""
-
     Config = GripperConfig
-    provides = ("gripping",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -54,6 +51,8 @@ class Gripper(Actuator):
     def write(self, sim, command) -> None:
         self.gripping[:] = command.reshape(-1, self.robots) > 0.5
         sim.ctrl[:, self.ctrl_ids] = self.gripping
+
+    provides = ("gripping",)  # whether each robot's gripper is on, (nsim, N) bool
 
     def output(self, name: str, sim) -> np.ndarray:
         return self.gripping

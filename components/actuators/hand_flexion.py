@@ -26,10 +26,7 @@ class HandFlexionConfig(DeviceConfig):
 
 @register("actuator", "hand_flexion")
 class HandFlexion(Actuator):
-    """Provides `hand_extension`: how open the hand is, (B,), 1 fully extended, 0 fully flexed (measured)."""
-
     Config = HandFlexionConfig
-    provides = ("hand_extension",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -52,6 +49,8 @@ class HandFlexion(Actuator):
 
     def write(self, sim, command) -> None:
         sim.ctrl[:, self.ctrl_ids] = command * self.closure
+
+    provides = ("hand_extension",)  # how open the hand is, (B,): 1 fully extended, 0 fully flexed (measured)
 
     def output(self, name: str, sim) -> np.ndarray:
         return 1.0 - np.clip(sim.qpos[:, self.qpos_ids] / self.closure, 0.0, 1.0).mean(axis=1)

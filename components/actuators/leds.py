@@ -23,10 +23,7 @@ class LedsConfig(EmitterConfig):
 
 @register("actuator", "leds")
 class Leds(Emitter):
-    """Provides `led_rgb`: each robot's colour, (nsim, N, 3), dark in the channels it lacks."""
-
     Config = LedsConfig
-    provides = ("led_rgb",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -34,6 +31,8 @@ class Leds(Emitter):
         if wrong or not cfg.channels:
             raise FarsaError(f"actuator leds: channels must be some of {', '.join(COLOURS)}, got {list(cfg.channels)}")
         self.channel_ids = [COLOURS.index(c) for c in cfg.channels]
+
+    provides = ("led_rgb",)  # each robot's colour, (nsim, N, 3), dark in the channels it lacks
 
     def output(self, name: str, sim) -> np.ndarray:
         rgb = np.zeros((*self.state.shape[:2], len(COLOURS)))

@@ -20,10 +20,8 @@ class SignalConfig(EmitterConfig):
 
 @register("actuator", "signal")
 class Signal(Emitter):
-    """Provides `signal`: what each robot emits on its first channel, (nsim, N)."""
-
     Config = SignalConfig
-    provides = ("signal",)
+    provides = ("signal",)  # what each robot emits on its first channel, (nsim, N)
 
     def output(self, name: str, sim) -> np.ndarray:
         return self.state[..., 0]

@@ -12,7 +12,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.interfaces import Actuator, DeviceConfig
+from farsa.interfaces import Actuator, DeviceConfig, PerJoint
 from farsa.errors import FarsaError, require
 from farsa.registry import register
 
@@ -33,20 +33,13 @@ def wheel_radius(world, device) -> float:
 
 
 @register("actuator", "wheels")
-class Wheels(Actuator):
-    """Provides `wheel_speed`: each robot's wheel speeds as fractions of max_speed, (nsim, N, 2)."""
-
+class Wheels(PerJoint, Actuator):
     Config = WheelsConfig
-    provides = ("wheel_speed",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
         require(cfg.max_speed > 0, "wheels.max_speed", "positive", cfg.max_speed)
         require(cfg.time_constant > 0, "wheels.time_constant", "positive", cfg.time_constant)
-        self.size, self.labels = len(cfg.joints), list(cfg.joints)
-
-    def required_joints(self) -> list[str]:
-        return list(self.cfg.joints)
 
     def build(self, world) -> None:
         # the inertia a wheel drives: its share of the robot's mass at the wheel's rim
@@ -63,6 +56,8 @@ class Wheels(Actuator):
         self.ctrl_ids = np.array([[model.actuator(f"{p}{self.name}_{j}").id for j in self.cfg.joints] for p in world.prefixes])
         self.max_omega = self.cfg.max_speed / wheel_radius(world, self.name)
         self.dof = np.array([[model.joint(p + j).dofadr[0] for j in self.cfg.joints] for p in world.prefixes])
+
+    provides = ("wheel_speed",)  # each robot's wheel speeds as fractions of max_speed, (nsim, N, 2)
 
     def output(self, name: str, sim) -> np.ndarray:
         return sim.qvel[:, self.dof] / self.max_omega

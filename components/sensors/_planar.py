@@ -13,7 +13,7 @@ import zlib
 
 import numpy as np
 
-from farsa.interfaces import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, PerSite, Sensor
 from farsa.errors import FarsaError
 from farsa.noise import Noise, NoiseConfig
 
@@ -73,12 +73,5 @@ class PlanarSensor(Sensor):
         return super().describe() | {"noise": {"kind": self.noise.kind, "amount": self.noise.amount}}
 
 
-class SiteSensor(PlanarSensor):
+class SiteSensor(PerSite, PlanarSensor):
     """A planar sensor with one reading per robot site in `cfg.sites` (IR, ground, light)."""
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size, self.labels = len(cfg.sites), list(cfg.sites)
-
-    def required_sites(self) -> list[str]:
-        return list(self.cfg.sites)

@@ -71,7 +71,6 @@ def ray_directions(axis, rays: int, aperture_deg: float) -> list[np.ndarray]:
 @register("sensor", "infrared")
 class Infrared(SiteSensor):
     Config = InfraredConfig
-    provides = ("infrared",)  # this step's readings, (rows, sites)
     fields = ("sensordata",)
 
     def __init__(self, cfg):
@@ -102,6 +101,8 @@ class Infrared(SiteSensor):
         # (N, sites, rays) addresses in sensordata
         self.adr = np.array([[[model.sensor(p + self._ray_name(s, r)).adr[0] for r in range(self.cfg.rays)]
                               for s in self.cfg.sites] for p in world.prefixes])
+
+    provides = ("infrared",)  # this step's readings, (rows, sites): PlanarSensor.output
 
     def measure(self, sim, out) -> None:
         _readings(sim.field("sensordata"), self.adr, out, *self.curve)

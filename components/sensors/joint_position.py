@@ -7,7 +7,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.interfaces import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, PerJoint, Sensor
 from farsa.registry import register
 
 
@@ -18,15 +18,8 @@ class JointPositionConfig(DeviceConfig):
 
 
 @register("sensor", "joint_position")
-class JointPosition(Sensor):
+class JointPosition(PerJoint, Sensor):
     Config = JointPositionConfig
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size, self.labels = len(cfg.joints), list(cfg.joints)
-
-    def required_joints(self) -> list[str]:
-        return list(self.cfg.joints)
 
     def bind(self, world) -> None:
         joints = [world.model.joint(world.qualified(j)) for j in self.cfg.joints]

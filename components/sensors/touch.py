@@ -11,7 +11,7 @@ from typing import List
 
 import numpy as np
 
-from farsa.interfaces import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, PerSite, Sensor
 from farsa.registry import register
 
 
@@ -23,16 +23,9 @@ class TouchConfig(DeviceConfig):
 
 
 @register("sensor", "touch")
-class Touch(Sensor):
+class Touch(PerSite, Sensor):
     fields = ("sensordata",)
     Config = TouchConfig
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size, self.labels = len(cfg.sites), list(cfg.sites)
-
-    def required_sites(self) -> list[str]:
-        return list(self.cfg.sites)
 
     def build(self, world) -> None:
         for site in self.cfg.sites:

@@ -7,6 +7,7 @@ from typing import List
 
 import numpy as np
 
+from farsa.interfaces import PerJoint
 from farsa.registry import register
 
 from ..actuators.wheels import wheel_radius
@@ -21,15 +22,8 @@ class WheelSpeedConfig(PlanarSensorConfig):
 
 
 @register("sensor", "wheel_speed")
-class WheelSpeed(PlanarSensor):
+class WheelSpeed(PerJoint, PlanarSensor):
     Config = WheelSpeedConfig
-
-    def __init__(self, cfg):
-        super().__init__(cfg)
-        self.size, self.labels = len(cfg.joints), list(cfg.joints)
-
-    def required_joints(self) -> list[str]:
-        return list(self.cfg.joints)
 
     def bind(self, world) -> None:
         super().bind(world)

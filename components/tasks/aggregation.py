@@ -33,7 +33,6 @@ class AggregationConfig(ArenaTaskConfig):
 @register("task", "aggregation")
 class Aggregation(ArenaTask):
     Config = AggregationConfig
-    headline = "mean_final_spread_m"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -62,6 +61,8 @@ class Aggregation(ArenaTask):
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / (self.trial_steps - self.first_scored)
         return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy()}
+
+    headline = "mean_final_spread_m"
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["final_spread_m"])), "mean_start_spread_m": float(np.mean(details["start_spread_m"])),

@@ -31,7 +31,6 @@ class AssemblyConfig(ArenaTaskConfig):
 @register("task", "assembly")
 class Assembly(ArenaTask):
     Config = AssemblyConfig
-    headline = "mean_holding_fraction"
     fields = ("sensordata",)
 
     def __init__(self, cfg):
@@ -75,6 +74,8 @@ class Assembly(ArenaTask):
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
         return fitness, {"holding_fraction": fitness.copy(), "holding_at_end": self.held.copy()}
+
+    headline = "mean_holding_fraction"
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["holding_fraction"])), "mean_holding_fraction": float(np.mean(details["holding_fraction"])),

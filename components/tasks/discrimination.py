@@ -31,7 +31,6 @@ class DiscriminationConfig(ArenaTaskConfig):
 @register("task", "discrimination")
 class Discrimination(ArenaTask):
     Config = DiscriminationConfig
-    headline = "mean_near_fraction"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -52,6 +51,8 @@ class Discrimination(ArenaTask):
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.near_steps / self.trial_steps
         return fitness, {"near_steps": self.near_steps.copy(), "collided": ~self.alive}
+
+    headline = "mean_near_fraction"
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["near_steps"])), "mean_near_fraction": float(np.mean(details["near_steps"]) / self.trial_steps),

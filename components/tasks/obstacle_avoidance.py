@@ -34,7 +34,6 @@ class ObstacleAvoidanceConfig(ArenaTaskConfig):
 @register("task", "obstacle_avoidance")
 class ObstacleAvoidance(ArenaTask):
     Config = ObstacleAvoidanceConfig
-    headline = "mean_phi"
 
     def prop_geoms(self):
         return [(f"obstacle{i}", self.cfg.obstacle_radius, list(self.cfg.obstacle_rgba)) for i in range(self.cfg.obstacles)]
@@ -60,6 +59,8 @@ class ObstacleAvoidance(ArenaTask):
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
         return fitness, {"phi": fitness.copy(), "collided": self.collided(sim)}
+
+    headline = "mean_phi"
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["phi"])), "mean_phi": float(np.mean(details["phi"]))}

@@ -28,7 +28,6 @@ class PhototaxisConfig(ArenaTaskConfig):
 @register("task", "phototaxis")
 class Phototaxis(ArenaTask):
     Config = PhototaxisConfig
-    headline = "mean_near_fraction"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -49,6 +48,8 @@ class Phototaxis(ArenaTask):
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         return self.near_steps / self.trial_steps, {"near_steps": self.near_steps.copy(), "collided": ~self.alive}
+
+    headline = "mean_near_fraction"
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["near_steps"])),

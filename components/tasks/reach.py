@@ -117,12 +117,8 @@ def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarr
 
 @register("task", "reach")
 class Reach(Task):
-    """Provides `reachable_targets`: the (2304, 3) palm positions of the grid (a constant)."""
-
     Config = ReachConfig
     worst_trial_fitness = 0.0  # an unstable simulation's trial scores this
-    headline = "reached_percent"
-    provides = ("reachable_targets",)
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -187,6 +183,8 @@ class Reach(Task):
         return site_xpos[:, self.hand_site].copy()
 
     # -- trials -------------------------------------------------------------------------
+    provides = ("reachable_targets",)  # the (2304, 3) palm positions of the grid, a constant
+
     def output(self, name: str, sim) -> np.ndarray:
         return self.reachable_targets
 
@@ -233,6 +231,8 @@ class Reach(Task):
             threshold *= 1.0 - rule.shrink
             return {"threshold_m": 0.0 if threshold < rule.zero_below else float(threshold)}
         return curriculum
+
+    headline = "reached_percent"
 
     def report(self, details: dict) -> dict:
         distance = details["distance"]

@@ -65,7 +65,6 @@ class ReachGrasp(Task):
     Config = ReachGraspConfig
     worst_trial_fitness = 0.0
     fields = ("sensordata",)
-    headline = "success_rate"
 
     def __init__(self, cfg):
         super().__init__(cfg)
@@ -185,6 +184,8 @@ class ReachGrasp(Task):
             return curriculum
         best_rate = float(details["success"].mean(axis=1).max())
         return self._level(level + 1) if best_rate >= self.cfg.curriculum.advance_at[level] - 1e-9 else curriculum
+
+    headline = "success_rate"
 
     def report(self, details: dict) -> dict:
         per_area = {}
