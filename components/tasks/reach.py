@@ -131,6 +131,7 @@ class Reach(Task):
             require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
         require(cfg.jitter_diameter >= 0, "task.jitter_diameter", "0 or more", cfg.jitter_diameter)
         self.trial_steps = int(cfg.duration_s * cfg.control_hz)
+        self.settle_steps = int(cfg.settle.steps)  # a plain int: the step loop asks every step
 
     # -- what the compiler asks -------------------------------------------------------
     def devices(self) -> tuple[list, list]:
@@ -202,13 +203,13 @@ class Reach(Task):
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """Settling: a trial ends once every driven joint has been still for `settle.steps` steps."""
-        if self.cfg.settle.steps <= 0:
+        if self.settle_steps <= 0:
             return None
         current = sim.qpos[:, self.settle_qpos]
         still = np.abs(current - self.previous).max(axis=1) < self.settle_limit
         self.still_for = np.where(still, self.still_for + 1, 0)
         self.previous[:] = current
-        moving = self.still_for < self.cfg.settle.steps
+        moving = self.still_for < self.settle_steps
         return None if moving.all() else np.flatnonzero(moving)
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
