@@ -169,6 +169,16 @@ def check(cfg: DictConfig) -> None:
         if cfg.get(group) is None:
             options = ", ".join(groups().get(group, []))
             raise FarsaError(f"no {group} chosen: add +{group}=<name> (available: {options})")
+    _check_devices(cfg)
+
+
+def _check_devices(cfg: DictConfig) -> None:
+    """The task's device entries against their components' schemas, before anything is built."""
+    task_cls, task_cfg = schema.component_config("task", cfg.task, "task")
+    sensors, actuators = task_cls(task_cfg).devices()
+    for kind, entries in (("sensor", sensors), ("actuator", actuators)):
+        for i, entry in enumerate(entries):
+            schema.component_config(kind, entry, f"{kind}s[{i}]")
 
 
 def resolved_yaml(cfg: DictConfig) -> str:

@@ -16,6 +16,7 @@ import time
 import numpy as np
 
 from . import checkpoint
+from .errors import FarsaError
 from .config import resolved_yaml
 from .progress import Progress
 from .replay import ReplayPolicy
@@ -84,6 +85,9 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         log.info("resuming %s at generation %d", run_dir, start + 1)
     runlog = replays = None
     if run_dir is not None:
+        trials = len(next(iter(experiment.training_trials(trial_rng(seed, start), curriculum).values())))
+        if not 0 <= cfg.replay.trial < trials:  # a curriculum only adds trials: the first count is the fewest
+            raise FarsaError(f"replay.trial={cfg.replay.trial} is not a trial of this task: it has trials 0..{trials - 1}")
         first_start = RunRecord(run_dir).start_ns if resume else None
         runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
         replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)

@@ -247,8 +247,7 @@ class ReplayPolicy:
             or (self.cfg.every > 0 and (generation + 1) % self.cfg.every == 0)
         if not wanted:
             return None
-        count = len(next(iter(trials.values())))
-        trial = min(self.cfg.trial, count - 1)
+        trial = self.cfg.trial  # checked against the trial count before the first generation
         path = replay_path(self.dir.parent, generation, trial)
         trajectory = record_trial(self.experiment, best_params, trials, trial, curriculum=curriculum,
                                   info={"generation": generation, "genome_fitness": float(best_fitness)})

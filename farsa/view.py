@@ -3,8 +3,10 @@
 The best individual of generation G (default: the last) on trial K, replayed in a loop at
 the control rate (`--speed` to change it): in MuJoCo's native viewer where there is a
 display, otherwise (or with `--web`) in the browser through MuJoCo Studio's web viewer
-(`mujoco.studio`, shipped with mujoco 4), whose URL is printed. The trial comes from the
-run's replay log when it has one, and is simulated again otherwise.
+(`mujoco.studio`, shipped with mujoco 4), whose URL is printed. The web viewer listens on
+this machine only (reach it from elsewhere through SSH port forwarding); `--listen-all`
+opens it to every address, with a warning, since whoever reaches it can watch and drive it.
+The trial comes from the run's replay log when it has one, and is simulated again otherwise.
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ def play(model, trajectory, dt: float, handle_sync, running, seconds: float | No
         time.sleep(0.5)  # a beat between loops
 
 
-def view(run_dir, generation=None, trial=0, web=False, port=None, speed=1.0, seconds=None) -> None:
+def view(run_dir, generation=None, trial=0, web=False, port=None, speed=1.0, seconds=None, listen_all=False) -> None:
     from .rerun import rebuild, trajectory
     from .runread import RunRecord
 
@@ -69,7 +71,10 @@ def view(run_dir, generation=None, trial=0, web=False, port=None, speed=1.0, sec
     from mujoco.studio import launch_passive, viewer_protocol
 
     port = port or free_port()
-    config = viewer_protocol.ViewerConfig(title=caption, gfx="web", http_port=port, open_browser=False)
+    if listen_all:
+        print(f"farsa.view: warning: the web viewer on port {port} accepts connections from every address; "
+              f"anyone who reaches this machine can watch and drive it", file=sys.stderr, flush=True)
+    config = viewer_protocol.ViewerConfig(title=caption, gfx="web", http_port=port, open_browser=False, private=not listen_all)
     data = mujoco.MjData(model)
     with launch_passive.launch(config) as handle:
         handle.set_model(model, data=data)
@@ -90,11 +95,13 @@ def main(argv=None) -> int:
     parser.add_argument("--trial", type=int, default=0, help="which of that generation's trials (default 0)")
     parser.add_argument("--web", action="store_true", help="the browser viewer even where there is a display")
     parser.add_argument("--port", type=int, default=None, help="the web viewer's port (default: a free one)")
+    parser.add_argument("--listen-all", action="store_true",
+                        help="the web viewer on every address, not only this machine's loopback (a warning says why not)")
     parser.add_argument("--speed", type=float, default=1.0, help="playback speed, x real time")
     parser.add_argument("--seconds", type=float, default=None, help="stop after this long (default: when closed)")
     args = parser.parse_args(argv)
     try:
-        view(args.run, args.generation, args.trial, args.web, args.port, args.speed, args.seconds)
+        view(args.run, args.generation, args.trial, args.web, args.port, args.speed, args.seconds, args.listen_all)
     except FarsaError as err:
         print(f"farsa.view: error: {err}", file=sys.stderr)
         return 2

@@ -1,5 +1,7 @@
 """Analysis over MCAP logs: the reader API, replays, the scripts, lesions and clamps."""
 
+import json
+import pathlib
 import subprocess
 import sys
 
@@ -48,12 +50,20 @@ def analysis(*args):
     return result.stdout.strip().splitlines()
 
 
-def assert_picture(path):
+def assert_picture(path) -> list[dict]:
+    """The PNG is a real picture; returns what it plots (its JSON beside it: lines, points, bars per axes)."""
     from PIL import Image
 
     image = np.asarray(Image.open(path).convert("RGB"))
     assert image.shape[0] > 100 and image.shape[1] > 100
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10  # not blank, not one colour
+    return json.loads(pathlib.Path(path).with_suffix(".json").read_text())
+
+
+def line(axes: dict, label: str) -> dict:
+    found = [entry for entry in axes["lines"] if entry["label"] == label]
+    assert len(found) == 1, [entry["label"] for entry in axes["lines"]]
+    return found[0]
 
 
 def test_open_run_reads_generations_genomes_post_evaluation_and_replays(reach_run):
@@ -130,30 +140,51 @@ def test_a_replay_round_trips_and_its_frames_are_consistent(reach_run):
 
 
 def test_fitness_plots_a_run_and_a_sweep(reach_run, reach_sweep):
-    assert_picture(analysis("fitness", reach_run)[-1])
+    generations = open_run(reach_run).generations
+    [axes] = assert_picture(analysis("fitness", reach_run)[-1])
+    assert line(axes, "best")["y"] == generations["best"].tolist() and line(axes, "mean")["y"] == generations["mean"].tolist()
+    assert line(axes, "best")["x"] == [1, 2]  # generations, counted from 1
     out = analysis("fitness", reach_sweep, "--out", reach_sweep / "f.png")
     assert out[-1] == str(reach_sweep / "f.png")
-    assert_picture(out[-1])
+    [axes] = assert_picture(out[-1])
+    bests = {entry["label"]: entry["y"] for entry in axes["lines"] if entry["label"].endswith(" best")}
+    jobs = open_sweep(reach_sweep).jobs  # one condition per job here: each curve is its job's per-generation best
+    assert len(bests) == 4 and sorted(y[0] for y in bests.values()) == sorted(jobs["best"].tolist())
 
 
 def test_reach_accuracy_draws_figure_2(reach_sweep):
     out = analysis("reach-accuracy", reach_sweep)
-    assert any(line.startswith("steady, incremental: 1 run(s)") for line in out)
-    assert_picture(out[-1])
+    assert any(row.startswith("steady, incremental: 1 run(s)") for row in out)
+    box, above, side = assert_picture(out[-1])
+    reached = sorted(run.post_evaluation["reached_percent"] for run in open_sweep(reach_sweep).runs.values())
+    assert sorted(point[1] for points in box["points"] for point in points) == pytest.approx(reached)  # one dot a run
+    assert len(above["points"][0]) == len(side["points"][0]) == 2304  # every target on both maps
 
 
 def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
     out = analysis("grasp-success", grasp_sweep)
     table, picture = out[-2], out[-1]
-    rows = [line for line in open(table).read().splitlines() if line.startswith("| ") and line[2].isdigit()]
+    rows = [row for row in open(table).read().splitlines() if row.startswith("| ") and row[2].isdigit()]
     assert [row.split("|")[2].strip() for row in rows] == ["1", "2"]  # one row per replication, with its seed
-    assert_picture(picture)
+    [axes] = assert_picture(picture)
+    runs = list(open_sweep(grasp_sweep).runs.values())
+    for key in ("D", "T", "O", "C", "Q", "G"):  # each component: the mean over the champions' trials, per generation
+        plotted = [entry for entry in axes["lines"] if entry["label"].startswith(f"{key}:")]
+        expected = np.mean([[np.mean(b["trials"][key]) for b in run.best] for run in runs], axis=0)
+        assert len(plotted) == 1 and plotted[0]["y"] == pytest.approx(expected.tolist())
 
 
 def test_neurons_plots_every_layer(reach_run):
+    from farsa.rerun import trajectory
+
     out = analysis("neurons", reach_run, "--trial", "1")
     assert out[-1].endswith("neurons_gen00001_trial001.png")
-    assert_picture(out[-1])
+    sensors, hidden, motors = assert_picture(out[-1])
+    path = trajectory(open_run(reach_run), None, 1)
+    assert [len(layer["lines"]) for layer in (sensors, hidden, motors)] == [3, 4, 6]
+    for layer, values in ((sensors, path.sensors), (hidden, path.hidden), (motors, path.motors)):
+        for i, entry in enumerate(layer["lines"]):
+            assert entry["y"] == pytest.approx(values[1:, i].tolist())
 
 
 def test_replay_renders_a_video_that_moves(reach_run, tmp_path):
@@ -169,9 +200,10 @@ def test_replay_renders_a_video_that_moves(reach_run, tmp_path):
 def test_lesion_script_plots_every_neuron(reach_run):
     out = analysis("lesion", reach_run, "--layers", "hidden,motor")
     png, md = out[-2], out[-1]
-    assert_picture(png)
-    lines = open(md).read().splitlines()
-    assert [line.split("|")[1].strip() for line in lines[3:]] == [f"hidden.{i}" for i in range(4)] + [f"motor.{i}" for i in range(6)]
+    [axes] = assert_picture(png)
+    rows = [row.split("|") for row in open(md).read().splitlines()[3:]]
+    assert [row[1].strip() for row in rows] == [f"hidden.{i}" for i in range(4)] + [f"motor.{i}" for i in range(6)]
+    assert axes["bars"] == pytest.approx([float(row[4]) for row in rows], rel=1e-3, abs=1e-3)  # a bar per lesion: its drop
 
 
 def test_lesions_change_only_what_they_cut(reach_experiment):
@@ -213,3 +245,51 @@ def test_analysis_errors_are_one_line(tmp_path):
                             capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stderr.strip() == f"farsa.analysis fitness: error: {tmp_path / 'none'} is neither a run dir (with run.mcap) nor a sweep dir"
+
+
+def _policy_replays(tmp_path, bests, **replay):
+    from omegaconf import OmegaConf
+
+    import farsa
+    from farsa.replay import ReplayPolicy
+
+    experiment = farsa.compile(farsa.compose(REACH + ["task.trials=2", "task.duration_s=0.4"]))
+    trials = experiment.training_trials(np.random.default_rng(0))
+    cfg = OmegaConf.create({"on_improvement": True, "at_end": True, "every": 0, "trial": 0} | replay)
+    policy = ReplayPolicy(cfg, experiment, tmp_path, 0, generations=len(bests))
+    for generation, best in enumerate(bests):
+        policy.after_tell(generation, np.zeros(46), best, trials, {})
+    return sorted(p.name for p in (tmp_path / "replays").glob("*"))
+
+
+BESTS = [1.0, 2.0, 3.0, 2.0, 5.0, 1.0, 1.0, 1.0, 9.0, 1.0]
+
+
+def test_replays_on_improvement_and_at_the_end(tmp_path):
+    assert _policy_replays(tmp_path, BESTS) == [f"gen{g:05d}_trial000.mcap" for g in (0, 1, 2, 4, 8, 9)]
+
+
+def test_replays_every_n_generations_only_when_asked(tmp_path):
+    names = _policy_replays(tmp_path, BESTS, on_improvement=False, at_end=False, every=3, trial=1)
+    assert names == [f"gen{g:05d}_trial001.mcap" for g in (2, 5, 8)]
+
+
+def test_a_replay_on_disk_is_whole_or_absent(tmp_path, monkeypatch):
+    import farsa
+    from farsa.replay import record_trial, write_replay
+
+    experiment = farsa.compile(farsa.compose(REACH + ["task.trials=2", "task.duration_s=0.4"]))
+    trial = record_trial(experiment, np.zeros(46), experiment.training_trials(np.random.default_rng(0)))
+    target = tmp_path / "replays" / "gen00000_trial000.mcap"
+
+    def interrupted(self, other):  # the process dies between writing and renaming
+        raise OSError("killed")
+
+    with monkeypatch.context() as patched:
+        patched.setattr(pathlib.Path, "replace", interrupted)
+        with pytest.raises(OSError):
+            write_replay(target, experiment.model, trial, 0)
+    assert not target.exists() and target.with_suffix(".mcap.partial").exists()  # no half replay under the real name
+    write_replay(target, experiment.model, trial, 0)
+    assert target.exists() and not target.with_suffix(".mcap.partial").exists()
+    assert read_replay(target).fitness == trial.fitness

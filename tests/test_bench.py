@@ -1,4 +1,4 @@
-"""`python -m farsa.bench --quick` runs and writes valid JSON (a smoke test: no thresholds)."""
+"""`python -m farsa.bench --quick`: valid JSON rows, and the relations the README states between them."""
 
 import json
 import subprocess
@@ -22,5 +22,14 @@ def test_bench_quick_writes_json_rows(tmp_path):
             assert row["x_real_time"] > 0 and row["held"] == 40
             continue
         assert {"case", "batch", "threads", "x_real_time", "ratio_vs_raw", "ratio_vs_loop"} <= set(row)
-        assert row["x_real_time"] > 0 and row["ratio_vs_raw"] > 0 and row["ratio_vs_loop"] > 0
+        assert row["x_real_time"] > 0 and row["ratio_vs_raw"] > 0
+        assert row["ratio_vs_loop"] > 1, row  # a batch beats one individual at a time
     assert "full reaching replication" in result.stdout
+    speed = {(row["case"], row["threads"]): row["x_real_time"] for row in rows}
+    for threads in {row["threads"] for row in rows}:
+        # the kinematic engines against MuJoCo physics on the same case: by far the faster
+        assert speed["reach-kinematic", threads] > 3 * speed["reach-dynamic", threads]
+        assert speed["discrimination-kinematic2d", threads] > 3 * speed["discrimination-dynamic", threads]
+        # settled trials ended early: never slower (the skipped steps count as done)
+        assert speed["reach-kinematic+early-end", threads] > 0.9 * speed["reach-kinematic", threads]
+        assert speed["reach-dynamic+early-end", threads] > 0.9 * speed["reach-dynamic", threads]

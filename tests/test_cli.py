@@ -42,12 +42,16 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("+_target_=os.system", "unknown top-level key '_target_'"),
         ("+task._target_=os.system", "unknown key 'task._target_' for task 'reach'"),
         ("network.circuits=[{sensor:eyes,actuator:neck,weights:[[1.0]],biases:[0.0]}]", "network.circuits: no sensor tagged 'eyes'"),
+        ("+task.encodings.unsteady.sensors.0.pont=target",
+         "unknown key 'sensors[0].pont' for sensor 'relative_position' (did you mean 'point'?)"),
+        ("replay.trial=400", "replay.trial=400 is not a trial of this task: it has trials 0..399"),
+        ("+robot=marxbot +task=reach_grasp", "task 'reach_grasp' has no preset for robot 'marxbot'; it runs on: icub"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):
     run_dir = tmp_path / "never"
     extra = override.split(" ")
-    base = BASE if not any(o.startswith("+task=") for o in extra) else BASE[:1]
+    base = [b for b in BASE if not any(o.split("=")[0] == b.split("=")[0] for o in extra)]
     result = run_farsa(base + extra + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert result.returncode == 2, result.stderr
     if message:

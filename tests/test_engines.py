@@ -9,8 +9,11 @@ import farsa
 REACH = ["+robot=icub", "+task=reach", "task.trials=24"]
 
 
+SIMULATION = {"kinematic": "KinematicSimulation", "dynamic": "DynamicSimulation"}
+
+
 def test_kinematic_frames_match_mujoco_for_any_joint_angles():
-    experiment = farsa.compile(farsa.compose(REACH))
+    experiment = farsa.compile(farsa.compose(REACH + ["engine=kinematic"]))
     model = experiment.model
     engine = experiment.engine.start(model, 64)
     assert type(engine).__name__ == "KinematicSimulation"
@@ -25,16 +28,19 @@ def test_kinematic_frames_match_mujoco_for_any_joint_angles():
         np.testing.assert_allclose(engine.site_xpos[i], data.site_xpos, atol=1e-12)
 
 
-def test_engines_agree_on_targets_and_palm_positions():
-    kinematic = farsa.compile(farsa.compose(REACH + ["task.encoding=steady"]))
-    dynamic = farsa.compile(farsa.compose(REACH + ["task.encoding=steady", "engine=dynamic"]))
-    np.testing.assert_allclose(kinematic.task.reachable_targets, dynamic.task.reachable_targets, atol=1e-12)
-    params = np.random.default_rng(0).uniform(-5, 5, (4, 46))
-    trials = kinematic.training_trials(np.random.default_rng(1))
-    _, _, k = kinematic.evaluate(params, trials)
-    _, _, d = dynamic.evaluate(params, trials)
-    # ideal servos against servos with 5 ms physics: the final palms agree to a few millimetres
-    assert np.abs(k["distance"] - d["distance"]).max() < 0.005
+@pytest.mark.parametrize("encoding", ["steady", "unsteady"])
+@pytest.mark.parametrize("weights", [1.0, 5.0])  # mid-range commands, and saturated ones
+def test_engines_agree_on_final_palm_positions(encoding, weights):
+    params = np.random.default_rng(0).uniform(-weights, weights, (4, 46))
+    palms = []
+    for engine in ("kinematic", "dynamic"):
+        experiment = farsa.compile(farsa.compose(REACH + ["task.trials=8", f"task.encoding={encoding}", f"engine={engine}"]))
+        experiment.evaluate(params, experiment.training_trials(np.random.default_rng(1)))
+        assert type(experiment.simulation).__name__ == SIMULATION[engine]  # the engine that ran
+        palms.append(experiment.simulation.site_xpos[:, experiment.task.hand_site].copy())
+    # ideal servos against servos with 5 ms physics: the final palms, 32 of them, agree within a millimetre
+    assert np.linalg.norm(palms[0] - palms[1], axis=1).max() < 0.001
+    assert np.ptp(palms[0], axis=0).max() > 0.1  # and the arm went to different places
 
 
 def test_kinematic_engine_refuses_a_task_with_contacts():
@@ -52,6 +58,7 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
         experiment = farsa.compile(farsa.compose(REACH + [f"engine={engine}", f"task.settle.steps={steps}", "task.duration_s=3"]))
         _, per_trial, details = experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)),
                                                     controller=restless)
+        assert type(experiment.simulation).__name__ == SIMULATION[engine]
         results.append((per_trial, details["distance"], experiment.steps_run))
     np.testing.assert_array_equal(results[0][0], results[1][0])
     assert results[0][2] == results[1][2]

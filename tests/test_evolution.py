@@ -1,5 +1,6 @@
 """Algorithms and the evolution loop."""
 
+import numba
 import numpy as np
 import pytest
 
@@ -39,10 +40,35 @@ def test_same_seed_same_fitness(algorithm):
     assert [g["best"] for g in other["history"]] != [g["best"] for g in first["history"]]
 
 
-def test_thread_count_does_not_change_results():
-    runs = [farsa.compile(farsa.compose(QUICK + ["algorithm.generations=1", "engine=dynamic", f"engine.threads={t}"])).evolve(post_evaluate=False)
-            for t in (1, 2)]
-    assert runs[0]["history"][0]["best"] == runs[1]["history"][0]["best"]
+THREADED = {
+    "dynamic": QUICK + ["engine=dynamic"],
+    "kinematic": QUICK + ["engine=kinematic"],
+    "kinematic2d": ["+robot=epuck", "+task=obstacle_avoidance", "task.trials=3", "task.duration_s=4"],
+}
+
+
+def _threads_used(sim) -> int:
+    """The threads the batch really stepped on: mujoco.batch's pool, or numba's."""
+    return sim.batch.nthread if hasattr(sim, "batch") else numba.get_num_threads()
+
+
+@pytest.mark.parametrize("engine", THREADED)
+def test_thread_count_does_not_change_results(engine):
+    if engine != "dynamic" and numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba has one thread here: 1 against 2 would compare a run with itself")
+    results = []
+    for threads in (1, 2):
+        experiment = farsa.compile(farsa.compose(THREADED[engine] + [f"engine.threads={threads}"]))
+        params = np.random.default_rng(0).uniform(-5, 5, (6, experiment.num_parameters))
+        _, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(1)))
+        assert _threads_used(experiment.simulation) == threads
+        results.append((per_trial, {k: v.copy() for k, v in details.items()}, experiment.simulation.qpos.copy()))
+    (fitness_1, details_1, state_1), (fitness_2, details_2, state_2) = results
+    np.testing.assert_array_equal(fitness_1, fitness_2)  # every trial of every individual, bit for bit
+    for key in details_1:
+        np.testing.assert_array_equal(details_1[key], details_2[key])
+    np.testing.assert_array_equal(state_1, state_2)  # and where every simulation ended
+    assert np.ptp(state_1, axis=0).max() > 0.05
 
 
 @pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])

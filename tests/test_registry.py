@@ -23,14 +23,14 @@ def test_a_component_must_derive_from_the_base_of_its_kind():
     assert "not_a_sensor" not in registry.available("sensor")
 
 
-def _plugin(tmp_path, body):
+def _plugin(tmp_path, body, args=("-c", "from farsa import registry; print(registry.available('sensor'))")):
     (tmp_path / "farsa_plugin_demo.py").write_text(textwrap.dedent(body))
     info = tmp_path / "farsa_plugin_demo-0.1.dist-info"
-    info.mkdir()
+    info.mkdir(exist_ok=True)
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: farsa-plugin-demo\nVersion: 0.1\n")
     (info / "entry_points.txt").write_text("[farsa.components]\ndemo = farsa_plugin_demo\n")
-    return subprocess.run([sys.executable, "-c", "from farsa import registry; print(registry.available('sensor'))"],
-                          cwd=tmp_path, capture_output=True, text=True, env={"PYTHONPATH": str(tmp_path), "PATH": ""})
+    return subprocess.run([sys.executable, *args], cwd=tmp_path, capture_output=True, text=True,
+                          env={"PYTHONPATH": str(tmp_path), "PATH": ""})
 
 
 def test_third_party_components_come_through_entry_points(tmp_path):
@@ -47,7 +47,9 @@ def test_third_party_components_come_through_entry_points(tmp_path):
     assert "demo_light" in out.stdout and "relative_position" in out.stdout
 
 
-def test_a_broken_plugin_is_named(tmp_path):
-    out = _plugin(tmp_path, "raise ImportError('missing dependency xyz')\n")
-    assert out.returncode != 0
-    assert "plugin entry point 'demo = farsa_plugin_demo'" in out.stderr and "missing dependency xyz" in out.stderr
+def test_a_broken_plugin_is_named_in_one_line_by_the_cli(tmp_path):
+    out = _plugin(tmp_path, "raise ImportError('missing dependency xyz')\n", ("-m", "farsa", "+robot=icub", "+task=reach"))
+    assert out.returncode == 2, out.stderr
+    assert out.stderr.count("\n") == 1 and out.stderr.startswith("farsa: error: plugin entry point 'demo = farsa_plugin_demo'")
+    assert "ImportError: missing dependency xyz" in out.stderr and "uninstall" in out.stderr
+    assert not (tmp_path / "outputs").exists()  # nothing ran, nothing was made

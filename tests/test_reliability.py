@@ -1,17 +1,20 @@
 """Runs that survive: resume after kill -9 and SIGTERM, torn logs, recover, unstable physics, sweeps."""
 
+import json
 import random
 import signal
 import subprocess
 import sys
 import time
 
+import mujoco
 import numpy as np
 import pytest
 from conftest import run_farsa
 from mcap.reader import make_reader
 
 import farsa
+from farsa import checkpoint
 from farsa.analysis import open_run
 
 RUN = ["+robot=icub", "+task=reach", "task.trials=16", "task.duration_s=4", "algorithm.generations=14"]
@@ -76,12 +79,14 @@ def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     time.sleep(random.Random(case).uniform(0.0, 0.3))  # mid-generation, or mid-checkpoint; the same each run
     process.send_signal(signal.SIGKILL)
     process.wait()
-    done = len(open_run(run_dir).generations)  # the torn log is readable up to its last flush
-    assert done >= kill_after - 1
+    expected, expected_genome = _records(tmp_path / "whole")
+    torn, _ = _records(run_dir)  # the torn log is readable up to its last flush: exactly the generations done
+    checkpointed = checkpoint.load(run_dir)["generation"] + 1
+    assert len(torn) >= kill_after and len(torn) - checkpointed in (0, 1)  # 1: killed between the flush and the checkpoint
+    assert torn == expected[:len(torn)]
     resumed = run_farsa(args + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     records, genome = _records(run_dir)
-    expected, expected_genome = _records(tmp_path / "whole")
     assert records == expected
     np.testing.assert_array_equal(genome, expected_genome)
     replays = [sorted(p.name for p in (d / "replays").glob("*.mcap")) for d in (run_dir, tmp_path / "whole")]
@@ -101,6 +106,10 @@ def test_sigterm_or_sigint_stops_at_a_safe_point_and_resume_finishes(tmp_path, u
     with open(run_dir / "run.mcap", "rb") as stream:  # finished: indexed, with a summary
         assert make_reader(stream).get_summary() is not None
     assert not open_run(run_dir).torn
+    done = len(open_run(run_dir).generations)
+    shorter = run_farsa(RUN[:-1] + ["algorithm.generations=1", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert shorter.returncode == 2 and f"has already run {done} generations" in shorter.stderr  # no run ends in its past
+    assert shorter.stderr.count("\n") == 1 and len(open_run(run_dir).generations) == done
     resumed = run_farsa(RUN + ["resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert (run_dir / "run.part01.mcap").is_file()
@@ -161,6 +170,39 @@ def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
     np.testing.assert_array_equal(per_trial.ravel()[1:], clean.ravel()[1:])
 
 
+def test_mujoco_resetting_a_blown_up_simulation_ends_only_its_trial_and_is_counted():
+    from farsa.evolution import _generation
+
+    experiment = _small_reach("dynamic", 4, 2)
+    algorithm = experiment.make_algorithm()
+    state = algorithm.init(np.random.SeedSequence(3))
+    evaluate = experiment.evaluate
+
+    def blow_up(step, sim, inputs, outputs):  # simulation 5 (individual 1, trial 1) flung at 1e12 rad/s
+        if step == 3:
+            sim.qvel[5] = 1e12
+            blow_up.time = float(sim.time[5])
+
+    def unstable(params, trials, **options):
+        fitness, per_trial, details = evaluate(params, trials, observer=blow_up, **options)
+        blow_up.after = float(experiment.simulation.time[5])
+        return fitness, per_trial, details
+
+    experiment.evaluate = unstable
+    _, _, stats = _generation(experiment, algorithm, state, experiment.task.initial_curriculum(), 1, 0, None)
+    assert blow_up.after < blow_up.time  # MuJoCo reset it (its clock restarted) and it stepped no more
+    assert stats["unstable_trials"] == 1
+    experiment.evaluate = evaluate
+    params, _ = algorithm.ask(state)
+    trials = experiment.training_trials(np.random.default_rng(0))
+    _, clean, _ = experiment.evaluate(params, trials)
+    experiment.evaluate = unstable
+    _, per_trial, details = experiment.evaluate(params, trials)
+    assert details["unstable"].sum() == 1 and details["unstable"][1, 1]
+    assert per_trial[1, 1] == experiment.task.worst_trial_fitness
+    assert np.delete(per_trial.ravel(), 5).tolist() == np.delete(clean.ravel(), 5).tolist()
+
+
 def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path):
     result = run_farsa(["-m"] + RUN[:-1] + ["algorithm.generations=1", "algorithm.mutation_rate=0.05,1.5"], cwd=tmp_path)
     assert result.returncode == 1
@@ -171,14 +213,40 @@ def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path):
 
 
 def test_logs_and_checkpoints_hold_no_pickles(tmp_path):
+    from mcap_protobuf.decoder import DecoderFactory
+
     run_dir = tmp_path / "run"
-    assert run_farsa(RUN[:-1] + ["algorithm=cmaes", "algorithm.generations=2", f"hydra.run.dir={run_dir}"],
-                     cwd=tmp_path).returncode == 0
+    overrides = RUN[:-1] + ["algorithm=cmaes", "algorithm.generations=2"]
+    assert run_farsa(overrides + [f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
     with np.load(run_dir / "checkpoint.npz", allow_pickle=False) as stored:  # raises on an object array
         arrays = {name: stored[name] for name in stored.files}  # every array loads without pickle
     # the algorithm's state itself, not a history to replay: pycma's covariance over the 46 parameters
     assert arrays["algorithm/es/sm.C"].shape == (46, 46) and not any("history" in name for name in arrays)
-    assert b"\x80\x04\x95" not in (run_dir / "run.mcap").read_bytes()  # no pickle protocol-4 frames
+    assert all(a.dtype != object for a in arrays.values())
+    protobuf = DecoderFactory()
+    logs = [run_dir / "run.mcap", *sorted((run_dir / "replays").glob("*.mcap"))]
+    assert len(logs) >= 2
+    decoded = 0
+    for path in logs:  # every message is JSON or protobuf and decodes; every attachment is text
+        with open(path, "rb") as stream:
+            reader = make_reader(stream)
+            for schema, channel, message in reader.iter_messages():
+                if channel.message_encoding == "json":
+                    json.loads(message.data)
+                else:
+                    assert channel.message_encoding == "protobuf", channel
+                    protobuf.decoder_for("protobuf", schema)(message.data)
+                decoded += 1
+            for attachment in reader.iter_attachments():
+                text = attachment.data.decode("utf-8")
+                if attachment.name == "model.xml":  # the compiled world, as it ran
+                    assert mujoco.MjModel.from_xml_string(text).nu == 6
+            if path.name == "run.mcap":
+                meta = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+                given = json.loads(meta["farsa.overrides"]["json"])
+                assert set(overrides[2:]) <= set(given) and "+experiment=icub_reach" in given  # what the user typed, preset made explicit
+                assert {a.name for a in reader.iter_attachments()} == {"model.xml"}
+    assert decoded > 100
 
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])

@@ -1,7 +1,9 @@
 """`python -m farsa.view`: MuJoCo's native viewer under Xvfb, and MuJoCo Studio's web viewer."""
 
+import ipaddress
 import os
 import shutil
+import socket
 import subprocess
 import sys
 import time
@@ -60,24 +62,50 @@ def test_native_viewer_draws_the_robot_on_a_virtual_screen(run_dir, tmp_path):
         screen.wait()
 
 
-def test_web_viewer_serves_its_page(run_dir, tmp_path):
+def other_addresses() -> list[str]:
+    """This machine's addresses other than loopback."""
+    try:
+        found = subprocess.run(["hostname", "-I"], capture_output=True, text=True, timeout=10).stdout.split()
+    except OSError:
+        found = []
+    return [a for a in found if not ipaddress.ip_address(a.split("%")[0]).is_loopback]
+
+
+def reachable(address: str, port: int) -> bool:
+    try:
+        with socket.create_connection((address, port), timeout=3):
+            return True
+    except OSError:
+        return False
+
+
+def get_page(port):
+    for attempt in range(30):  # the server thread may still be starting
+        try:
+            return urllib.request.urlopen(f"http://localhost:{port}/", timeout=30).read().decode()
+        except OSError as err:
+            error = err
+            time.sleep(1)
+    raise AssertionError(f"no page at port {port}: {error}")
+
+
+@pytest.mark.parametrize("listen_all", [False, True])
+def test_web_viewer_serves_its_page_on_loopback_only_unless_asked(run_dir, tmp_path, listen_all):
     from farsa.view import free_port
 
+    others = other_addresses()
+    if listen_all and not others:
+        pytest.skip("this machine has no address but loopback")
     port = free_port()
     log = tmp_path / "viewer.log"
-    viewer = start_viewer([run_dir, "--web", "--port", port, "--seconds", "60"], log)
+    viewer = start_viewer([run_dir, "--web", "--port", port, "--seconds", "60"] + (["--listen-all"] if listen_all else []), log)
     try:
         wait_for(log, f"web viewer at http://localhost:{port}/", viewer)
-        for attempt in range(30):  # the server thread may still be starting
-            try:
-                page = urllib.request.urlopen(f"http://localhost:{port}/", timeout=30).read().decode()
-                break
-            except OSError as err:
-                error = err
-                time.sleep(1)
-        else:
-            raise AssertionError(f"no page at port {port}: {error}; {log.read_text()[-1000:]}")
+        page = get_page(port)
         assert "web_client.js" in page and "WebSocket" in page
+        assert ("accepts connections from every address" in log.read_text()) == listen_all
+        for address in others:  # the machine's other addresses: closed by default
+            assert reachable(address, port) == listen_all, address
     finally:
         viewer.kill()
         viewer.wait()

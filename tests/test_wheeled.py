@@ -115,6 +115,24 @@ def test_noise_is_bounded_reproducible_and_varies():
     assert len(np.unique(first[first > 0])) == np.count_nonzero(first)
 
 
+@pytest.mark.parametrize("engine", ["kinematic2d", "dynamic"])
+def test_noise_is_the_same_whatever_else_the_batch_holds(engine):
+    """Noise is keyed by the simulation's start state, step and channel: not by its place in the batch."""
+    exp = farsa.compile(farsa.compose(EXAMPLES["khepera"] + ["task.trials=3", "task.duration_s=2", f"engine={engine}"]))
+    assert exp.sensors[0].noise.enabled
+    trials = exp.training_trials(np.random.default_rng(1))
+    params = np.random.default_rng(0).uniform(-5, 5, (4, exp.num_parameters))
+
+    def readings(genomes):
+        seen = []
+        exp.evaluate(genomes, trials, observer=lambda step, sim, inputs, outputs: seen.append(inputs.copy()))
+        return np.array(seen[1:]).reshape(len(seen) - 1, len(genomes), 3, -1)  # (step, individual, trial, value)
+
+    together, alone = readings(params), readings(params[2:3])
+    np.testing.assert_array_equal(together[:, 2], alone[:, 0])
+    assert not np.array_equal(together[:, 2, 0], together[:, 2, 1])  # each trial its own noise
+
+
 def test_camera_sees_a_coloured_object_in_the_right_sector():
     camera = {"name": "linear_camera", "sectors": 8, "fov": 56.0, "range": 1.0}
     for engine in ("dynamic", "kinematic2d"):
@@ -189,10 +207,14 @@ def test_heterogeneous_robots_each_have_their_own_network():
 
 
 def test_a_short_evolution_goes_to_the_light():
-    cfg = farsa.compose(["+robot=khepera", "+task=phototaxis", "algorithm.generations=8", "engine.threads=1"])
-    result = farsa.compile(cfg).evolve()
-    best = [g["best"] for g in result["history"]]
-    assert max(best[-3:]) > best[0] and result["post_evaluation"]["mean_near_fraction"] > 0.3
+    experiment = farsa.compile(farsa.compose(["+robot=khepera", "+task=phototaxis", "algorithm.generations=8",
+                                              "engine.threads=1", "seed=1"]))
+    algorithm = experiment.make_algorithm()
+    first, _ = algorithm.ask(algorithm.init(np.random.SeedSequence(1, spawn_key=(0,))))  # generation 0's genomes
+    result = experiment.evolve()
+    trials = experiment.task.post_evaluation_trials()  # generation 0's best and the champion, on the same 20 trials
+    before, after = experiment.evaluate(first, trials)[0].max(), experiment.evaluate(result["best_params"], trials)[0][0]
+    assert after > before + 2.0 and result["post_evaluation"]["mean_near_fraction"] > 0.3
 
 
 def test_ground_sensors_see_the_dark_nest():

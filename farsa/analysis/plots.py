@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import pathlib
 
+import numpy as np
+
 from ..errors import FarsaError
 from ..runread import log_parts
 from . import Run, open_run, open_sweep
@@ -19,13 +21,31 @@ def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.5)):
     return plt.subplots(rows, cols, figsize=size, squeeze=False)
 
 
+def plotted(fig) -> list[dict]:
+    """What each axes of fig shows, as numbers: its lines, its points and its bars."""
+    from matplotlib.collections import PathCollection
+    from matplotlib.patches import Rectangle
+
+    def numbers(values):
+        return np.asarray(values, dtype=float).tolist()
+
+    return [{"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+             "lines": [{"label": line.get_label(), "x": numbers(line.get_xdata()), "y": numbers(line.get_ydata())}
+                       for line in ax.get_lines()],
+             "points": [numbers(c.get_offsets()) for c in ax.collections if isinstance(c, PathCollection)],
+             "bars": [float(p.get_height()) for p in ax.patches if isinstance(p, Rectangle)]}
+            for ax in fig.axes if ax.get_label() != "<colorbar>"]
+
+
 def save(fig, path: pathlib.Path) -> pathlib.Path:
+    """The figure as a PNG at path, and the numbers it shows beside it (path.json: `plotted`)."""
     import matplotlib.pyplot as plt
 
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    path.with_suffix(".json").write_text(json.dumps(plotted(fig)))
     plt.close(fig)
     return path
 
