@@ -130,3 +130,11 @@ def test_progress_line_has_generation_fitness_rate_and_eta(tmp_path):
     for part in ("best", "mean", "eval/s", "ETA"):
         assert part in line
     assert (tmp_path / "r" / "farsa.log").read_text().count("gen 2/2") == 1
+
+
+def test_device_entries_are_checked_when_the_config_is_composed():
+    import farsa
+    from farsa.errors import ConfigKeyError
+
+    with pytest.raises(ConfigKeyError, match=r"unknown key 'sensors\[0\].pont' for sensor 'relative_position' \(did you mean 'point'\?\)"):
+        farsa.compose(BASE + ["+task.encodings.unsteady.sensors.0.pont=target"])  # before any world is built
