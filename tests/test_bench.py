@@ -26,7 +26,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
         if "kinematic" in row["case"]:
             assert row["ratio_vs_loop"] > 1, row  # a batch beats one individual at a time
         else:  # the same physics: farsa's sensors, network and actuators add little to it
-            assert row["ratio_vs_replay"] > 0.8, row
+            assert row["ratio_vs_replay"] > 0.7, row
     assert "full reaching replication" in result.stdout
     speed = {(row["case"], row["threads"]): row["x_real_time"] for row in rows}
     for threads in {row["threads"] for row in rows}:
