@@ -28,6 +28,8 @@ from typing import Any, Callable, ClassVar, Dict, List, Mapping
 import mujoco
 import numpy as np
 
+from .errors import FarsaError, require
+
 # -- shared ---------------------------------------------------------------------------
 
 
@@ -82,8 +84,6 @@ class WorldView:
         """The (first) reader of output `name`; a one-line error naming who needs it if none."""
         found = self.readings(name)
         if not found:
-            from .errors import FarsaError
-
             raise FarsaError(f"{needed_by} needs '{name}', which no component of this experiment provides{hint}")
         return found[0]
 
@@ -341,8 +341,6 @@ class Network(Component, abc.ABC):
     def set_clamp(self, clamp: dict) -> None:
         """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
         if clamp:
-            from .errors import FarsaError
-
             raise FarsaError(f"network '{self.name}' has no lesions or clamps")
 
     # a team: individuals x worlds x robots rows, a world's robots consecutive
@@ -465,8 +463,6 @@ class Algorithm(Component, abc.ABC):
     @staticmethod
     def validate(cfg) -> None:
         """Raise a FarsaError for settings out of range (called at compile time)."""
-        from .errors import require
-
         require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
         require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
 

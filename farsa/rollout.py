@@ -32,7 +32,7 @@ class Rollout:
         and the simulation steps run (early-ended ones not counted).
 
         controller, if given, replaces the network: a callable from (step, sensor values
-        (rows, n_in)) to motor commands (rows, n_out); params is then one placeholder row.
+        (rows, n_in)) to motor commands (rows, n_out); params then only gives the individual count (1).
         observer, if given, is called as observer(step, sim, inputs, outputs) once before
         the first step (step -1, outputs None) and after every step.
         """

@@ -70,10 +70,7 @@ def load(obj, state: dict) -> None:
         if path.endswith(NUMPY_MASK):
             continue
         if path.endswith(ITEMS):
-            target = obj
-            for part in path[: -len(ITEMS)].split("."):
-                target = getattr(target, part)
-            target[:] = value
+            _attribute(obj, path[: -len(ITEMS)])[:] = value
             continue
         if path.endswith(FLOATS):
             mask = state[path[: -len(FLOATS)] + NUMPY_MASK]
@@ -86,11 +83,15 @@ def load(obj, state: dict) -> None:
             value = value.copy()
         else:
             value = copy.deepcopy(value)
-        *parents, name = path.split(".")
-        target = obj
-        for part in parents:
-            target = getattr(target, part)
-        setattr(target, name, value)
+        owner, _, name = path.rpartition(".")
+        setattr(_attribute(obj, owner), name, value)
+
+
+def _attribute(obj, path: str):
+    """obj.a.b for path "a.b" (obj itself for "")."""
+    for part in filter(None, path.split(".")):
+        obj = getattr(obj, part)
+    return obj
 
 
 def global_random_state() -> dict:

@@ -79,6 +79,7 @@ class DynamicSimulation(Simulation):
 
     def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, substeps: int, fields=()):
         self.model, self.nsim, self.threads, self.substeps = model, nsim, threads, substeps
+        self.control_step = substeps * model.opt.timestep * 0.999  # the clock's least advance per step: less means a reset
         self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=threads)
         self.qpos = self.batch.bind("qpos")
         self.qvel = self.batch.bind("qvel")
@@ -112,8 +113,7 @@ class DynamicSimulation(Simulation):
         stepping, and the task scores them as its worst.
         """
         ids = running(ids, self.failed)
-        timestep = self.model.opt.timestep
-        expected = (self.time if ids is None else self.time[ids]) + self.substeps * timestep * 0.999
+        expected = (self.time if ids is None else self.time[ids]) + self.control_step
         try:
             self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
         except mujoco.batch.SimulationError as err:

@@ -12,7 +12,6 @@ import time
 
 import numpy as np
 
-from ..errors import FarsaError
 from ..progress import duration
 from ..rerun import rebuild
 from . import open_run
