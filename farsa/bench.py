@@ -142,7 +142,7 @@ def run(quick: bool) -> list[dict]:
             row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
                    "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2)}
             if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
-                row["ratio_vs_replay"] = round(steps_per_s / _raw_rate(physics, nsim, threads, 0, 1, controls), 3)
+                row["ratio_vs_replay"] = round(steps_per_s / _raw_rate(physics, nsim, threads, 0, 2, controls), 3)
             rows.append(row)
             print(_row(rows[-1]), flush=True)
     return rows
