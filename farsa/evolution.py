@@ -144,7 +144,7 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
         "trials_per_individual": int(per_trial.shape[1]),
         "unstable_trials": int(details["unstable"].sum()),
         "wall_s": round(wall_s, 4),
-    } | curriculum
+    } | algorithm.logged(state) | curriculum
     if runlog:
         champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
         runlog.write("/farsa/generation", stats)

@@ -478,6 +478,14 @@ class Algorithm(Component, abc.ABC):
     def tell(self, state: dict, fitness: np.ndarray) -> dict:
         """The state after the asked individuals scored fitness (P,)."""
 
+    def logged(self, state: dict) -> dict:
+        """JSON-able values of a told state for the generation's log record (e.g. a mutation rate)."""
+        return {}
+
+    def candidates(self, state: dict) -> np.ndarray:
+        """(K, n) parameters worth re-testing at the end of a run; the last best by default."""
+        return np.asarray(state["best_params"])[None]
+
     def describe(self) -> dict:
         return {"name": self.name, "generations": self.cfg.generations}
 

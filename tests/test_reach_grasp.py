@@ -129,3 +129,19 @@ def test_two_generation_run_writes_a_valid_log(tmp_path):
     for key in ("D", "T", "O", "C", "Q", "G", "success"):
         assert len(best["trials"][key]) == 4
     assert 0.0 <= record.post_evaluation["success_rate"] <= 1.0 and record.post_evaluation["trials"] == 8
+
+
+def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
+    runs = {}
+    for end in ("true", "false"):
+        experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", f"task.end_lost_trials={end}"]))
+        params = np.random.default_rng(3).uniform(-5, 5, (24, experiment.num_parameters))
+        _, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(5)))
+        runs[end] = per_trial, details, experiment.steps_run
+    (ended, ended_details, ended_steps), (full, full_details, full_steps) = runs["true"], runs["false"]
+    lost = ended_details["lost"] > 0
+    assert 3 <= lost.sum() < lost.size and ended_steps < full_steps  # random arms knock balls off the table
+    np.testing.assert_array_equal(ended[~lost], full[~lost])  # a trial that keeps its ball: bit for bit
+    assert (ended_details["G"][lost] == 0).all() and (ended_details["success"][lost] == 0).all()
+    assert (full_details["G"][lost] == 0).all() and (full_details["D"][lost] < 0.05).all()
+    assert np.abs(ended[lost] - full[lost]).max() < 0.02  # the frozen terms: what a full trial gives

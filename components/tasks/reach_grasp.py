@@ -1,8 +1,10 @@
 """Reaching, grasping and lifting a ball with the iCub's right hand (Massera et al. 2014, section 5).
 
 Each trial puts a red ball at random inside one of four 4 cm squares on a table, runs
-300 control steps at 25 Hz, then removes the table for 10 more steps to see whether the
-ball is held. The fitness is eqs. 4-11, per trial
+300 control steps of 50 ms (15 s), then removes the table for 10 more steps to see whether
+the ball is held. A trial whose ball is lost (fallen off the table, or rolled out of reach)
+ends there: what its fitness terms accumulated is frozen, and D and G are 0 (a full trial
+ends with that ball on the floor, where both are 0). The fitness is eqs. 4-11, per trial
 
     F_t = 0.3 D + 0.2 T + 0.2 O C + 0.3 Q + G,   F = sum_t F_t,
 
@@ -55,6 +57,11 @@ class ReachGraspConfig(TaskConfig):
     palm_geom: str = "r_palm_geom"
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = 0.05  # m: a held ball has fallen less than this after the table went
+    # a ball is lost (its trial ends early) once this far below its start (off the table: G and
+    # success are 0 whatever follows), or this far beyond the ball areas' squares on the table
+    lost_drop: float = 0.1  # m
+    lost_beyond: float = 0.15  # m
+    end_lost_trials: bool = True
     curriculum: CurriculumConfig = dataclasses.field(default_factory=CurriculumConfig)
     sensors: List[Any] = dataclasses.field(default_factory=list)
     actuators: List[Any] = dataclasses.field(default_factory=list)
@@ -148,6 +155,7 @@ class ReachGrasp(Task):
         self.palm_contact = np.zeros((n, steps), dtype=bool)
         self.digits_touching = np.zeros((n, steps), dtype=np.int8)
         self.distance = np.zeros(n)
+        self.lost = np.zeros(n, dtype=bool)
 
     def step(self, sim, step: int) -> None:
         if step < self.steps:
@@ -160,15 +168,30 @@ class ReachGrasp(Task):
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
 
+    def still_running(self, sim, step: int) -> np.ndarray | None:
+        """The trials whose ball is not lost; a lost one is frozen where it was lost."""
+        if not self.cfg.end_lost_trials or step >= self.steps - 1:  # once the table is gone, a fall is the test
+            return None if not self.lost.any() else np.flatnonzero(~self.lost)
+        ball = sim.site_xpos[:, self.ball_site]
+        c = self.cfg
+        areas = np.asarray(c.areas)
+        beyond = np.abs(ball[:, None, :2] - areas[None]) - c.area_side / 2  # per area, per axis, how far out
+        out_of_reach = np.linalg.norm(np.maximum(beyond, 0.0), axis=2).min(axis=1) > c.lost_beyond
+        self.lost |= (ball[:, 2] < self.start_z - c.lost_drop) | out_of_reach
+        return None if not self.lost.any() else np.flatnonzero(~self.lost)
+
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching,
                                         sim.site_xpos[:, self.ball_site, 2] - self.start_z)
+        # a lost ball ends the trial far from the hand (on the floor): D and G are 0, as in a full trial
+        for term in ("D", "G"):
+            components[term] = np.where(self.lost, 0.0, components[term])
         fitness = 0.3 * components["D"] + 0.2 * components["T"] + 0.2 * components["O"] * components["C"] \
             + 0.3 * components["Q"] + components["G"]
         sensordata = sim.field("sensordata")
         touching = (sensordata[:, self.palm_adr] > 0) | (sensordata[:, self.digit_adr] > 0).any(axis=1)
-        held = (components["o_z"] > -self.cfg.success_drop) & touching
-        return fitness, components | {"success": held.astype(float)}
+        held = (components["o_z"] > -self.cfg.success_drop) & touching & ~self.lost
+        return fitness, components | {"success": held.astype(float), "lost": self.lost.astype(float)}
 
     # -- curriculum ---------------------------------------------------------------------
     def initial_curriculum(self) -> dict:

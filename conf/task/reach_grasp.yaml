@@ -6,8 +6,8 @@ defaults:
   - _self_
 
 name: reach_grasp
-control_hz: 25.0
-trial_steps: 300       # 12 s at 25 Hz (the paper says both "25 Hz" and "50 ms per step"), then
+control_hz: 20.0
+trial_steps: 300       # 15 s of 50 ms steps (the paper: "300 steps, i.e. 15 s", "50 ms per step"), then
 hold_steps: 10         # 10 steps with the table removed
 post_evaluation_trials: 100
 ball_radius: 0.03
@@ -18,6 +18,9 @@ table_half_size: [0.18, 0.2, 0.02]
 areas: [[-0.25, 0.0], [-0.35, 0.0], [-0.30, -0.10], [-0.30, 0.10]]   # the robot faces -x; -y is its left
 area_side: 0.04
 success_drop: 0.05
+lost_drop: 0.1         # a trial ends once its ball is 10 cm below its start (off the table)
+lost_beyond: 0.15      # or 15 cm beyond the areas' squares (out of reach); G is then 0
+end_lost_trials: true
 curriculum:
   trials: [4, 8, 12, 16, 20, 24, 28]
   advance_at: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
