@@ -134,15 +134,31 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     record = RunRecord(cfg.test.run)
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
     experiment = rebuild(record, engine=cfg.test.engine, clamp=clamp)
-    report = experiment.post_evaluate(record.best_genome())
+    chosen, picked = _selected(cfg, experiment, record)
+    report = experiment.post_evaluate(chosen, curriculum=picked.pop("curriculum"))
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
+    print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
     runlog = RunLog(run_dir / "run.mcap", resolved_yaml(experiment.cfg), changes)
     try:
-        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp})
+        runlog.write("/farsa/selection", picked)
+        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp,
+                                                         "selected": picked["winner_source"]})
     finally:
         runlog.finish()
     return 0
+
+
+def _selected(cfg: DictConfig, experiment, record) -> tuple:
+    """A logged run's candidates (its checkpoint's population and its champions) re-tested, as at the end of a run."""
+    from . import checkpoint, selection
+
+    stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
+    state = stored["algorithm"] if stored else {}
+    curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
+    found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
+    chosen, picked = selection.select(experiment, found, curriculum)
+    return chosen, picked | {"curriculum": curriculum}
 
 
 def format_graph(graph: dict) -> str:

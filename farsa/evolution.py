@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from . import checkpoint
+from . import checkpoint, selection
 from .errors import FarsaError
 from .config import resolved_yaml
 from .progress import Progress
@@ -76,7 +76,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
     state = algorithm.init(np.random.SeedSequence(seed, spawn_key=(ALGORITHM_STREAM,)))
     curriculum = experiment.task.initial_curriculum()
     generations = int(experiment.algorithm_cfg.generations)
-    history, start = [], 0
+    history, best_records, start = [], [], 0
     run_dir = pathlib.Path(run_dir) if run_dir is not None else None
     if resume:
         stored = checkpoint.load(run_dir)
@@ -88,7 +88,9 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         trials = len(next(iter(experiment.training_trials(trial_rng(seed, start), curriculum).values())))
         if not 0 <= cfg.replay.trial < trials:  # a curriculum only adds trials: the first count is the fewest
             raise FarsaError(f"replay.trial={cfg.replay.trial} is not a trial of this task: it has trials 0..{trials - 1}")
-        first_start = RunRecord(run_dir).start_ns if resume else None
+        earlier = RunRecord(run_dir) if resume else None
+        first_start = earlier.start_ns if resume else None
+        best_records = [b for b in earlier.best if b["generation"] < start] if resume else []
         runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
         replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)
         replays.best = max((h["best"] for h in history), default=-np.inf)  # a resumed run's replays: as if never stopped
@@ -99,8 +101,10 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
             log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,
                      experiment.algorithm_cfg.name, experiment.task.name)
             for generation in range(start, generations):
-                state, curriculum, stats = _generation(experiment, algorithm, state, curriculum, seed, generation, runlog, replays)
+                state, curriculum, stats, best = _generation(experiment, algorithm, state, curriculum, seed, generation, runlog,
+                                                             replays)
                 history.append(stats)
+                best_records.append(best)
                 if run_dir is not None:
                     checkpoint.save(run_dir, {"generation": generation, "algorithm": state, "curriculum": curriculum,
                                               "history": history, "config": resolved_yaml(cfg)})
@@ -112,11 +116,17 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         result = {"history": history, "best_params": state["best_params"], "best_fitness": state["best_fitness"],
                   "curriculum": curriculum}
         if post_evaluate:
-            report = experiment.post_evaluate(state["best_params"], curriculum=curriculum)
-            result["post_evaluation"] = report
+            found = selection.candidates(cfg, algorithm, state, best_records)
+            log.info("re-testing %d candidates on one fixed set of trials", len(found))
+            chosen, record = selection.select(experiment, found, curriculum)
+            log.info("selected %s (fitness %.4g there)", record["winner_source"], record["candidates"][record["winner"]]["fitness"])
+            report = experiment.post_evaluate(chosen, curriculum=curriculum)
+            result |= {"post_evaluation": report, "selection": record, "selected_params": chosen}
             log.info("post-evaluation: %s", summary(report))
             if runlog:
-                runlog.write("/farsa/post_evaluation", report | {"generation": generations - 1})
+                runlog.write("/farsa/selection", record | {"generation": generations - 1})
+                runlog.write("/farsa/post_evaluation", report | {"generation": generations - 1, "selected": record["winner_source"],
+                                                                 "genome": np.asarray(chosen).tolist()})
     finally:
         if runlog:
             runlog.finish()
@@ -145,16 +155,15 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
         "unstable_trials": int(details["unstable"].sum()),
         "wall_s": round(wall_s, 4),
     } | algorithm.logged(state) | curriculum
-    if runlog:
-        champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
-        runlog.write("/farsa/generation", stats)
-        runlog.write("/farsa/best", {
-            "generation": generation, "fitness": state["best_fitness"], "genome": np.asarray(state["best_params"]).tolist(),
+    champion = int(np.argmax(fitness))  # this generation's best evaluation, trial by trial
+    best = {"generation": generation, "fitness": state["best_fitness"], "genome": np.asarray(state["best_params"]).tolist(),
             "trials": {"fitness": per_trial[champion].round(6).tolist()}
-            | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()},
-        })
+            | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()}}
+    if runlog:
+        runlog.write("/farsa/generation", stats)
+        runlog.write("/farsa/best", best)
         runlog.flush()
-    return state, curriculum, stats
+    return state, curriculum, stats, best
 
 
 def summary(report: dict) -> str:

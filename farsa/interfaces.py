@@ -401,6 +401,10 @@ class Task(WorldPart, abc.ABC):
     def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         """One generation's trials, drawn from rng, at this curriculum."""
 
+    def selection_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
+        """The fixed trials a run's candidates are re-tested on (farsa.selection)."""
+        return self.training_trials(rng, curriculum)
+
     @abc.abstractmethod
     def post_evaluation_trials(self) -> dict:
         """The fixed trials a champion is post-evaluated on."""

@@ -5,7 +5,8 @@
 - attachment `model.xml`, the compiled world;
 - `/farsa/generation`: one message per generation (fitness stats, curriculum state);
 - `/farsa/best`: the best genome of each generation;
-- `/farsa/post_evaluation`: post-evaluation results.
+- `/farsa/selection`: the end-of-run candidates' scores on one fixed set of trials (farsa/selection.py);
+- `/farsa/post_evaluation`: post-evaluation results of the selected genome.
 
 The log is flushed (chunk closed, file fsynced) after every generation, so a killed run
 stays readable up to its last generation; finish() writes the index.
@@ -40,6 +41,11 @@ TOPICS = {
         "type": "object",
         "required": ["generation", "fitness", "genome"],
         "properties": {"genome": {"type": "array", "items": {"type": "number"}}},
+    },
+    "/farsa/selection": {
+        "type": "object",
+        "required": ["trials", "winner", "winner_source", "candidates"],
+        "properties": {"candidates": {"type": "array", "items": {"type": "object", "required": ["source", "fitness"]}}},
     },
     "/farsa/post_evaluation": {"type": "object"},
 }

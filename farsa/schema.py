@@ -41,12 +41,20 @@ class ReplayConfig:
 
 
 @dataclasses.dataclass
+class SelectionConfig:
+    # which genome is post-evaluated at the end of a run and in action=test (see farsa/selection.py)
+    parents: bool = True  # re-test the final population's candidates (a GA's parents)
+    champions: int = 20  # and up to this many distinct per-generation champions; with parents=false and 0: the last best
+
+
+@dataclasses.dataclass
 class FarsaConfig:
     seed: int = 1
     action: str = "evolve"  # evolve | compile | test
     resume: bool = False
     test: TestConfig = dataclasses.field(default_factory=TestConfig)
     replay: ReplayConfig = dataclasses.field(default_factory=ReplayConfig)
+    selection: SelectionConfig = dataclasses.field(default_factory=SelectionConfig)
     robot: Any = None
     task: Any = None
     network: Any = None

@@ -8,7 +8,7 @@ import farsa
 from farsa.components.tasks.reach_grasp import fitness_components, scripted_grasp as scripted_controller
 from farsa.runread import RunRecord
 
-HOLD_5_S = "task.hold_steps=125"  # 5 s without the table: creep only shows after a few seconds
+HOLD_5_S = "task.hold_steps=100"  # 5 s without the table: creep only shows after a few seconds
 
 
 @pytest.fixture(scope="module")

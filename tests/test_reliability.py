@@ -189,7 +189,7 @@ def test_mujoco_resetting_a_blown_up_simulation_ends_only_its_trial_and_is_count
         return fitness, per_trial, details
 
     experiment.evaluate = unstable
-    _, _, stats = _generation(experiment, algorithm, state, experiment.task.initial_curriculum(), 1, 0, None)
+    _, _, stats, _ = _generation(experiment, algorithm, state, experiment.task.initial_curriculum(), 1, 0, None)
     assert blow_up.after < blow_up.time  # MuJoCo reset it (its clock restarted) and it stepped no more
     assert stats["unstable_trials"] == 1
     experiment.evaluate = evaluate

@@ -4,15 +4,20 @@ Rendering every step would cost far more than the physics, so the pinhole projec
 the point is computed instead. With `reference: centre` this is the offset from the
 image centre (the paper's "average offset of red pixels" of a red ball); with a site,
 the offset between the two points' images (the paper's dx, dy between ball and hand).
-Outputs map [-1, 1] of the half-image (centre) or [-2, 2] (site) onto [0, 1].
+Outputs map [-half_span, half_span] (in units of the half-image: 1 is its edge) onto [0, 1],
+clipped; by default 1 (centre: the whole image) or 2 (site: any two points in view).
+A narrower span makes a small hand-ball offset a large input: 1 cm at the ball's depth
+is about 0.01 of the input at span 2 and 0.08 at 0.25.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from typing import Optional
 
 import numpy as np
 
+from farsa.errors import require
 from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
 
@@ -23,6 +28,7 @@ class ImageOffsetConfig(DeviceConfig):
     camera: str = "eye"
     point: str = "ball"  # a site
     reference: str = "centre"  # "centre", or a site whose image the offset is taken from
+    half_span: Optional[float] = None  # the offset mapped onto [0, 1] is +-half_span; None: 1 (centre) or 2 (site)
 
 
 @register("sensor", "image_offset")
@@ -32,6 +38,8 @@ class ImageOffset(Sensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
+        require(cfg.half_span is None or cfg.half_span > 0, f"sensor image_offset ({cfg.point}).half_span",
+                "positive, or null for the default", cfg.half_span)
         self.size = 2
         self.labels = [f"{cfg.point}-{cfg.reference}.{axis}" for axis in ("horizontal", "vertical")]
 
@@ -45,7 +53,7 @@ class ImageOffset(Sensor):
         self.focal = 1.0 / np.tan(np.radians(camera.fovy[0]) / 2)
         self.point_id = model.site(world.qualified(self.cfg.point)).id
         self.reference_id = None if self.cfg.reference == "centre" else model.site(world.qualified(self.cfg.reference)).id
-        self.half_span = 1.0 if self.reference_id is None else 2.0
+        self.half_span = self.cfg.half_span or (1.0 if self.reference_id is None else 2.0)
 
     def _project(self, sim, site_id) -> np.ndarray:
         position = sim.field("cam_xpos")[:, self.camera_id]

@@ -141,6 +141,10 @@ class ReachGrasp(Task):
     def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         return {"ball": self.ball_positions(rng, self.trials(curriculum))}
 
+    def selection_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
+        """As many balls as the curriculum's last level (28), whatever level the run reached."""
+        return {"ball": self.ball_positions(rng, max(self.cfg.curriculum.trials))}
+
     def post_evaluation_trials(self) -> dict:
         return {"ball": self.ball_positions(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
 

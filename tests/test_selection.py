@@ -1,0 +1,51 @@
+"""The end-of-run candidate selection: the genome post-evaluated is the best of the final
+parents and the logged champions on one fixed set of trials, whatever the last draw was."""
+
+import numpy as np
+import pytest
+
+import farsa
+from farsa import checkpoint
+from farsa.runread import RunRecord
+from farsa.selection import SELECTION_STREAM
+
+REACH = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=3", "algorithm.generations=4", "engine.threads=1"]
+GRASP = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=100", "algorithm.generations=3", "selection.champions=3"]
+
+
+def _check_selection(overrides, run_dir):
+    experiment = farsa.compile(farsa.compose(overrides))
+    run_dir.mkdir()
+    result = experiment.evolve(run_dir=run_dir)
+    record = RunRecord(run_dir)
+    picked = record.messages["/farsa/selection"][-1]
+    state = checkpoint.load(run_dir)["algorithm"]
+    parents = experiment.make_algorithm().candidates(state)
+    assert [c["source"] for c in picked["candidates"][:len(parents)]] == [f"final parent {i}" for i in range(len(parents))]
+    champions = picked["candidates"][len(parents):]
+    assert 1 <= len(champions) <= experiment.cfg.selection.champions
+    # every candidate again, on the same fixed trials, by hand
+    genomes = {f"final parent {i}": g for i, g in enumerate(parents)}
+    genomes |= {f"champion of generation {b['generation']}": np.array(b["genome"]) for b in record.best}
+    rng = np.random.default_rng(np.random.SeedSequence(experiment.cfg.seed, spawn_key=(SELECTION_STREAM,)))
+    trials = experiment.task.selection_trials(rng, result["curriculum"])
+    scores = [experiment.evaluate(genomes[c["source"]][None], trials, curriculum=result["curriculum"])[0][0]
+              for c in picked["candidates"]]
+    np.testing.assert_allclose(scores, [c["fitness"] for c in picked["candidates"]], atol=1e-5)
+    assert picked["winner"] == int(np.argmax(scores))
+    post = record.post_evaluation
+    assert post["selected"] == picked["winner_source"]
+    np.testing.assert_array_equal(post["genome"], genomes[picked["winner_source"]])
+    return experiment, picked, trials
+
+
+def test_the_best_candidate_on_fixed_trials_is_post_evaluated(tmp_path):
+    _, picked, trials = _check_selection(REACH, tmp_path / "run")
+    assert picked["trials"] == len(trials["targets"]) == 8
+
+
+@pytest.mark.slow
+def test_grasp_selection_picks_the_best_fixed_set_score(tmp_path):
+    experiment, picked, trials = _check_selection(GRASP, tmp_path / "run")
+    assert picked["trials"] == len(trials["ball"]) == 28  # the curriculum's last level, from the first generation
+    assert {"success_rate"} <= set(picked["candidates"][0])
