@@ -40,8 +40,9 @@ def _measure(function, repeats: int) -> float:
     return best
 
 
-def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, float, np.ndarray]:
-    """(control steps per second, simulated seconds per second, the controls applied) of farsa."""
+def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, float, np.ndarray, float]:
+    """(control steps per second, simulated seconds per second, the controls applied, the fraction
+    of the steps run; the rest ended early) of farsa."""
     params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
     trials = experiment.training_trials(np.random.default_rng(1))
     experiment.evaluate(params, trials)  # warm up: allocation, JIT
@@ -54,7 +55,7 @@ def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, floa
             recorded.append(sim.ctrl.copy())
 
     experiment.evaluate(params, trials, observer=record_controls)
-    return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1)
+    return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), experiment.steps_run / nominal
 
 
 def _raw_rate(experiment, nsim: int, threads: int, steps: int, repeats: int, controls=None) -> float:
@@ -114,7 +115,9 @@ CASES = {
     "reach-kinematic+early-end": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
     "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
     "reach-dynamic+early-end": (["+robot=icub", "+task=reach", "engine=dynamic"], 40),
-    "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
+    "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false"], 40),
+    # a trial ends once its ball is lost (off the table or out of reach)
+    "reach_grasp-dynamic+early-end": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
     # the wheeled examples, with their own trial counts
     "discrimination-kinematic2d": (["+robot=khepera", "+task=discrimination"], 40),
     "discrimination-dynamic": (["+robot=khepera", "+task=discrimination", "engine=dynamic"], 40),
@@ -130,17 +133,18 @@ def run(quick: bool) -> list[dict]:
         trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
         extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
         if quick:
-            extra += ["task.trial_steps=40"] if case.startswith("reach_grasp") else ["task.duration_s=4"]
+            extra += ["task.trial_steps=100"] if case.startswith("reach_grasp") else ["task.duration_s=4"]
         for threads in sorted({1, cores}):
             cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
             nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
-            steps_per_s, x_real_time, controls = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
+            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
             physics = experiment if "dynamic" in case else compile_experiment(compose(cfg_overrides + ["engine=dynamic"]))
             raw = _raw_rate(physics, nsim, threads, 20 if quick else 60, repeats=2)
             loop = _loop_rate(physics, 100 if quick else 400)
             row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
-                   "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2)}
+                   "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2),
+                   "steps_run": round(steps_run, 4)}
             if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
                 row["ratio_vs_replay"] = round(steps_per_s / _raw_rate(physics, nsim, threads, 0, 2, controls), 3)
             rows.append(row)
@@ -175,6 +179,18 @@ def grasp_contact_rate(threads: int) -> dict:
             "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
 
 
+def early_end(rows: list[dict]) -> list[str]:
+    """What ending lost-ball grasp trials saves, from the two grasp rows of the same run."""
+    speed = {(row["case"], row["threads"]): row for row in rows}
+    lines = ["", "Grasp trials of random genomes, ended once the ball is lost, against run to the end:"]
+    for (case, threads), row in speed.items():
+        full = speed.get(("reach_grasp-dynamic", threads))
+        if case == "reach_grasp-dynamic+early-end" and full:
+            lines.append(f"  {threads} thread(s): {100 * row['steps_run']:.1f} % of the steps run, "
+                         f"{row['x_real_time'] / full['x_real_time']:.2f}x the rate")
+    return lines
+
+
 def budget(rows: list[dict]) -> list[str]:
     lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
     for row in rows:
@@ -197,7 +213,7 @@ def main(argv=None) -> None:
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
               f" ({contact['held']}/40 held)")
-    print("\n".join(budget(rows)))
+    print("\n".join(early_end(rows) + budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:
             json.dump(rows, stream, indent=1)

@@ -15,7 +15,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
     assert result.returncode == 0, result.stderr[-2000:]
     rows = json.loads(out.read_text())
     cases = {row["case"] for row in rows}
-    assert {"reach-kinematic", "reach-dynamic", "reach_grasp-dynamic"} <= cases
+    assert {"reach-kinematic", "reach-dynamic", "reach_grasp-dynamic", "reach_grasp-dynamic+early-end"} <= cases
     assert {row["threads"] for row in rows} >= {1}
     for row in rows:
         if row["case"] == "reach_grasp-contact":
@@ -28,7 +28,11 @@ def test_bench_quick_writes_json_rows(tmp_path):
         else:  # the same physics: farsa's sensors, network and actuators add little to it
             # (0.6-1.4 measured; a farsa that doubled the cost of a step would fall below 0.5)
             assert row["ratio_vs_replay"] > 0.5, row
-    assert "full reaching replication" in result.stdout
+    assert "full reaching replication" in result.stdout and "ended once the ball is lost" in result.stdout
+    steps_run = {(row["case"], row["threads"]): row.get("steps_run") for row in rows}
+    for threads in {row["threads"] for row in rows}:
+        assert steps_run["reach_grasp-dynamic", threads] == 1  # run to the end
+        assert steps_run["reach_grasp-dynamic+early-end", threads] < 1  # random arms knock balls off the table
     speed = {(row["case"], row["threads"]): row["x_real_time"] for row in rows}
     for threads in {row["threads"] for row in rows}:
         # the kinematic engines against MuJoCo physics on the same case: by far the faster
