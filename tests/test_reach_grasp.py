@@ -117,6 +117,16 @@ def test_curriculum_raises_the_trial_count_with_success():
     assert curriculum == {"trials": 28, "curriculum_level": 6}
 
 
+def test_the_main_job_composes_with_farsas_ga_and_50_ms_steps():
+    cfg = farsa.compose(["+robot=icub", "+task=reach_grasp"])
+    assert cfg.task.control_hz == 20.0 and cfg.task.trial_steps == 300  # 15 s
+    ga = cfg.algorithm
+    assert (ga.name, ga.generations, ga.parents) == ("steady_state", 2000, 20)
+    assert ga.average_parent_fitness and (ga.initial_mutation_rate, ga.mutation_decay, ga.mutation_rate) == (0.5, 0.01, 0.05)
+    experiment = farsa.compile(cfg)
+    assert experiment.control_dt == pytest.approx(0.05) and experiment.engine.substeps == 10
+
+
 def test_two_generation_run_writes_a_valid_log(tmp_path):
     run_dir = tmp_path / "run"
     result = run_farsa(["+robot=icub", "+task=reach_grasp", "algorithm.generations=2", "task.trial_steps=30",
@@ -124,6 +134,8 @@ def test_two_generation_run_writes_a_valid_log(tmp_path):
     assert result.returncode == 0, result.stderr[-2000:]
     record = RunRecord(run_dir)
     assert record.generations["trials"].tolist() == [4, 4]
+    assert record.generations["mutation_rate"].tolist() == [0.5, 0.49]  # FARSA's schedule, as bred with
+    assert record.messages["/farsa/selection"][-1]["trials"] == 28
     best = record.messages["/farsa/best"][-1]
     assert len(best["genome"]) == 199
     for key in ("D", "T", "O", "C", "Q", "G", "success"):
