@@ -110,6 +110,11 @@ class RunRecord:
         return np.array(chosen["genome"], dtype=float)
 
     @property
+    def post_evaluations(self) -> list[dict]:
+        """Every /farsa/post_evaluation, oldest first: a run continued in chunks has one per chunk."""
+        return list(self.messages.get("/farsa/post_evaluation", []))
+
+    @property
     def post_evaluation(self) -> dict | None:
         found = self.messages.get("/farsa/post_evaluation", [])
         return found[-1] if found else None

@@ -49,3 +49,17 @@ def test_grasp_selection_picks_the_best_fixed_set_score(tmp_path):
     experiment, picked, trials = _check_selection(GRASP, tmp_path / "run")
     assert picked["trials"] == len(trials["ball"]) == 28  # the curriculum's last level, from the first generation
     assert {"success_rate"} <= set(picked["candidates"][0])
+
+
+def test_a_run_continued_in_chunks_post_evaluates_each_chunk(tmp_path):
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    farsa.compile(farsa.compose(REACH)).evolve(run_dir=run_dir)
+    farsa.compile(farsa.compose(REACH[:-2] + ["algorithm.generations=6", "engine.threads=1"])).evolve(run_dir=run_dir, resume=True)
+    record = RunRecord(run_dir)
+    assert [p["generation"] for p in record.post_evaluations] == [3, 5]
+    assert [s["generation"] for s in record.messages["/farsa/selection"]] == [3, 5]
+    # the second selection saw the first chunk's champions too, read back from the first log part
+    generations = {int(c["source"].rsplit(" ", 1)[1]) for c in record.messages["/farsa/selection"][1]["candidates"]
+                   if c["source"].startswith("champion")}
+    assert generations and min(generations) < 4
