@@ -85,9 +85,11 @@ def run(cfg: DictConfig) -> int:
     return 0
 
 
-# keys that may change on resume: they do not change results
+# keys that may change on resume: they do not change how the run evolves (selection: only
+# which genome its end post-evaluates)
 RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine", "test.lesion",
-                     "test.clamp", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial")
+                     "test.clamp", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial",
+                     "selection.parents", "selection.champions")
 
 
 def _flatten(tree, prefix="") -> dict:
