@@ -29,10 +29,17 @@ def _check_selection(overrides, run_dir):
     genomes |= {f"champion of generation {b['generation']}": np.array(b["genome"]) for b in record.best}
     rng = np.random.default_rng(np.random.SeedSequence(experiment.cfg.seed, spawn_key=(SELECTION_STREAM,)))
     trials = experiment.task.selection_trials(rng, result["curriculum"])
-    scores = [experiment.evaluate(genomes[c["source"]][None], trials, curriculum=result["curriculum"])[0][0]
-              for c in picked["candidates"]]
+    headline, scores, headlines = experiment.task.headline, [], []
+    for c in picked["candidates"]:
+        fitness, _, details = experiment.evaluate(genomes[c["source"]][None], trials, curriculum=result["curriculum"])
+        scores.append(fitness[0])
+        headlines.append(experiment.task.report({k: v[0] for k, v in details.items()})[headline])
     np.testing.assert_allclose(scores, [c["fitness"] for c in picked["candidates"]], atol=1e-5)
-    assert picked["winner"] == int(np.argmax(scores))
+    np.testing.assert_allclose(headlines, [c[headline] for c in picked["candidates"]], atol=1e-5)
+    # the best headline (success rate, % reached), then the best fitness
+    best = max(headlines)
+    assert headlines[picked["winner"]] == best
+    assert scores[picked["winner"]] == max(s for s, h in zip(scores, headlines) if h == best)
     post = record.post_evaluation
     assert post["selected"] == picked["winner_source"]
     np.testing.assert_array_equal(post["genome"], genomes[picked["winner_source"]])
