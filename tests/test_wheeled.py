@@ -9,6 +9,9 @@ from farsa.errors import ConfigKeyError, FarsaError, MissingPartsError
 
 from conftest import ROOT, run_farsa
 
+# the GA the wheeled figures of the README were measured with: FARSA's schedule spends its
+# first 45 generations near a random search, longer than these short runs
+EARLIER_GA = ["algorithm.average_parent_fitness=false", "algorithm.initial_mutation_rate=0.05"]
 EXAMPLES = {
     "khepera": ["+robot=khepera", "+task=discrimination"],
     "epuck": ["+robot=epuck", "+task=obstacle_avoidance"],
@@ -208,7 +211,7 @@ def test_heterogeneous_robots_each_have_their_own_network():
 
 def test_a_short_evolution_goes_to_the_light():
     experiment = farsa.compile(farsa.compose(["+robot=khepera", "+task=phototaxis", "algorithm.generations=8",
-                                              "engine.threads=1", "seed=1"]))
+                                              "engine.threads=1", "seed=1", *EARLIER_GA]))
     algorithm = experiment.make_algorithm()
     first, _ = algorithm.ask(algorithm.init(np.random.SeedSequence(1, spawn_key=(0,))))  # generation 0's genomes
     result = experiment.evolve()
@@ -319,7 +322,7 @@ def test_clones_share_one_genome_and_the_world_is_scored_once():
 
 def evolved_against_first_generation(robot, overrides, seed):
     """(best first-generation genome, evolved champion): fitness on the same post-evaluation trials."""
-    exp = farsa.compile(farsa.compose(EXAMPLES[robot] + overrides + [f"seed={seed}", "engine.threads=1"]))
+    exp = farsa.compile(farsa.compose(EXAMPLES[robot] + overrides + [f"seed={seed}", "engine.threads=1", *EARLIER_GA]))
     algorithm = exp.make_algorithm()
     first, _ = algorithm.ask(algorithm.init(np.random.SeedSequence(seed, spawn_key=(0,))))  # generation 1's genomes
     result = exp.evolve(post_evaluate=False)
@@ -344,7 +347,7 @@ def test_evolved_marxbots_aggregate():
     # random networks already gather (they turn towards the LEDs they see), so the first
     # generation starts near the ceiling (bodies keep the spread above ~0.12 m): the test
     # is that the evolved group ends tight and the champion holds it
-    exp = farsa.compile(farsa.compose(EXAMPLES["marxbot"] + ["algorithm.generations=20", "engine.threads=1"]))
+    exp = farsa.compile(farsa.compose(EXAMPLES["marxbot"] + ["algorithm.generations=20", "engine.threads=1", *EARLIER_GA]))
     report = exp.evolve()["post_evaluation"]
     assert report["mean_final_spread_m"] < 0.35 * report["mean_start_spread_m"], report
 
