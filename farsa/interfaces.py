@@ -385,6 +385,7 @@ class Task(WorldPart, abc.ABC):
     trial_steps: int  # control steps of a whole trial
     worst_trial_fitness: ClassVar[float] = 0.0  # what an unstable simulation's trial scores
     headline: ClassVar[str]  # the key of `report` that is the task's main figure
+    headline_higher_is_better: ClassVar[bool] = True  # False for a figure such as a final spread
 
     @property
     def control_dt(self) -> float:

@@ -5,8 +5,9 @@ genome. So at the end of a run, and in action=test, the final population's candi
 (`Algorithm.candidates`: a GA's parents) and the distinct per-generation champions logged
 in /farsa/best (those with the best logged fitness per trial, up to `selection.champions`)
 are all evaluated on the same trials (`Task.selection_trials`, drawn from the run's seed),
-and the best there is post-evaluated: the highest headline (the task's reported figure:
-the grasp's success rate, reaching's % within 5 cm), then the highest fitness. Fitness
+and the best there is post-evaluated: the best headline (the task's reported figure:
+the grasp's success rate, reaching's % within 5 cm; the lowest where lower is better, as
+aggregation's final spread), then the highest fitness. Fitness
 alone is not enough: a grasp genome that touches and squeezes every ball outscores one
 that lifts a fifth of them. /farsa/selection logs them all.
 """
@@ -53,7 +54,8 @@ def select(experiment, found: list[tuple[str, np.ndarray]], curriculum: dict, ch
         fitness, _, details = experiment.evaluate(genomes[start:start + chunk], trials, curriculum=curriculum)
         scores += fitness.tolist()
         headlines += [experiment.task.report({k: v[i] for k, v in details.items()})[headline] for i in range(len(fitness))]
-    winner = max(range(len(found)), key=lambda i: (headlines[i], scores[i], -i))  # the first of equals
+    sign = 1.0 if experiment.task.headline_higher_is_better else -1.0
+    winner = max(range(len(found)), key=lambda i: (sign * headlines[i], scores[i], -i))  # the first of equals
     record = {"trials": len(next(iter(trials.values()))), "winner": winner, "winner_source": found[winner][0],
               "candidates": [{"source": source, "fitness": round(score, 6), headline: round(float(h), 6)}
                              for (source, _), score, h in zip(found, scores, headlines)]}

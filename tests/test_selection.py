@@ -37,7 +37,7 @@ def _check_selection(overrides, run_dir):
     np.testing.assert_allclose(scores, [c["fitness"] for c in picked["candidates"]], atol=1e-5)
     np.testing.assert_allclose(headlines, [c[headline] for c in picked["candidates"]], atol=1e-5)
     # the best headline (success rate, % reached), then the best fitness
-    best = max(headlines)
+    best = max(headlines) if experiment.task.headline_higher_is_better else min(headlines)
     assert headlines[picked["winner"]] == best
     assert scores[picked["winner"]] == max(s for s, h in zip(scores, headlines) if h == best)
     post = record.post_evaluation

@@ -63,6 +63,7 @@ class Aggregation(ArenaTask):
         return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy()}
 
     headline = "mean_final_spread_m"
+    headline_higher_is_better = False
 
     def report(self, details: dict) -> dict:
         return {"trials": int(len(details["final_spread_m"])), "mean_start_spread_m": float(np.mean(details["start_spread_m"])),
