@@ -136,8 +136,8 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     record = RunRecord(cfg.test.run)
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
     experiment = rebuild(record, engine=cfg.test.engine, clamp=clamp)
-    chosen, picked = _selected(cfg, experiment, record)
-    report = experiment.post_evaluate(chosen, curriculum=picked.pop("curriculum"))
+    chosen, picked, curriculum = _selected(cfg, experiment, record)
+    report = experiment.post_evaluate(chosen, curriculum=curriculum)
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
     print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
@@ -152,15 +152,15 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
 
 
 def _selected(cfg: DictConfig, experiment, record) -> tuple:
-    """A logged run's candidates (its checkpoint's population and its champions) re-tested, as at the end of a run."""
+    """(winner, /farsa/selection record, curriculum): a logged run's candidates (its checkpoint's
+    population and its champions) re-tested, as at the end of a run."""
     from . import checkpoint, selection
 
     stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
     state = stored["algorithm"] if stored else {}
     curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
     found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
-    chosen, picked = selection.select(experiment, found, curriculum)
-    return chosen, picked | {"curriculum": curriculum}
+    return (*selection.select(experiment, found, curriculum), curriculum)
 
 
 def format_graph(graph: dict) -> str:

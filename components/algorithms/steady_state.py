@@ -63,8 +63,7 @@ class SteadyStateGA(Algorithm):
         rng = np.random.default_rng(seed)
         parents = rng.integers(0, 256, size=(self.cfg.parents, self.num_parameters), dtype=np.uint8)
         return {"parents": parents, "fitness_sum": np.zeros(self.cfg.parents), "evaluations": np.zeros(self.cfg.parents, np.int64),
-                "told": 0,
-                "rng": rng.bit_generator.state, "best_params": None, "best_fitness": -np.inf}
+                "told": 0, "rng": rng.bit_generator.state, "best_params": None, "best_fitness": -np.inf}
 
     def decode(self, genes: np.ndarray) -> np.ndarray:
         r = self.cfg.weight_range

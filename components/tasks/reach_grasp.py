@@ -83,6 +83,7 @@ class ReachGrasp(Task):
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
+        self.areas = np.asarray(cfg.areas, dtype=float)
 
     def trials(self, curriculum: dict) -> int:
         return self.cfg.curriculum.trials[curriculum["curriculum_level"]]
@@ -134,7 +135,7 @@ class ReachGrasp(Task):
     def ball_positions(self, rng: np.random.Generator, count: int) -> np.ndarray:
         """count ball centres on the table, in the areas in turn, each at random in its square."""
         c = self.cfg
-        area = np.asarray(c.areas)[np.arange(count) % len(c.areas)]  # areas in turn, so each gets its share
+        area = self.areas[np.arange(count) % len(self.areas)]  # areas in turn, so each gets its share
         xy = area + rng.uniform(-c.area_side / 2, c.area_side / 2, size=(count, 2))
         return np.column_stack([xy, np.full(count, c.table_top + c.ball_radius)])
 
@@ -174,15 +175,12 @@ class ReachGrasp(Task):
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """The trials whose ball is not lost; a lost one is frozen where it was lost."""
-        if not self.cfg.end_lost_trials or step >= self.steps - 1:  # once the table is gone, a fall is the test
-            return None if not self.lost.any() else np.flatnonzero(~self.lost)
-        ball = sim.site_xpos[:, self.ball_site]
-        c = self.cfg
-        areas = np.asarray(c.areas)
-        beyond = np.abs(ball[:, None, :2] - areas[None]) - c.area_side / 2  # per area, per axis, how far out
-        out_of_reach = np.linalg.norm(np.maximum(beyond, 0.0), axis=2).min(axis=1) > c.lost_beyond
-        self.lost |= (ball[:, 2] < self.start_z - c.lost_drop) | out_of_reach
-        return None if not self.lost.any() else np.flatnonzero(~self.lost)
+        if self.cfg.end_lost_trials and step < self.steps - 1:  # once the table is gone, a fall is the test
+            ball = sim.site_xpos[:, self.ball_site]
+            beyond = np.abs(ball[:, None, :2] - self.areas) - self.cfg.area_side / 2  # per area, per axis, how far out
+            out_of_reach = np.linalg.norm(np.maximum(beyond, 0.0), axis=2).min(axis=1) > self.cfg.lost_beyond
+            self.lost |= (ball[:, 2] < self.start_z - self.cfg.lost_drop) | out_of_reach
+        return np.flatnonzero(~self.lost) if self.lost.any() else None
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching,
