@@ -113,6 +113,8 @@ CASES = {
     # steps they skip count as done, since the results do not change (tests/test_engines.py)
     "reach-kinematic": (["+robot=icub", "+task=reach", "engine=kinematic", "task.settle.steps=0"], 40),
     "reach-kinematic+early-end": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
+    # the same, stepped by farsa's step loop (numpy between the parts) instead of one compiled loop per trial
+    "reach-kinematic+early-end+step-loop": (["+robot=icub", "+task=reach", "engine=kinematic", "engine.fused=false"], 40),
     "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
     "reach-dynamic+early-end": (["+robot=icub", "+task=reach", "engine=dynamic"], 40),
     "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false"], 40),
@@ -154,7 +156,7 @@ def run(quick: bool) -> list[dict]:
 
 def _row(row: dict) -> str:
     replay = f"{row['ratio_vs_replay']:>16.3f}" if "ratio_vs_replay" in row else f"{'-':>16}"
-    return (f"{row['case']:<32}{row['batch']:>7}{row['threads']:>8}{row['x_real_time']:>14,.0f}"
+    return (f"{row['case']:<38}{row['batch']:>7}{row['threads']:>8}{row['x_real_time']:>14,.0f}"
             f"{row['ratio_vs_raw']:>14.3f}{row['ratio_vs_loop']:>15.1f}{replay}")
 
 
@@ -191,11 +193,22 @@ def early_end(rows: list[dict]) -> list[str]:
     return lines
 
 
+def fused(rows: list[dict]) -> list[str]:
+    """What running each reach trial in one compiled loop gains over the step loop, from the same run."""
+    speed = {(row["case"], row["threads"]): row for row in rows}
+    lines = ["", "Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:"]
+    for (case, threads), row in speed.items():
+        loop = speed.get((case + "+step-loop", threads))
+        if loop:
+            lines.append(f"  {threads} thread(s): {row['x_real_time'] / loop['x_real_time']:.2f}x the rate")
+    return lines
+
+
 def budget(rows: list[dict]) -> list[str]:
     lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
     for row in rows:
         if row["case"].startswith("reach-"):
-            lines.append(f"  {row['case']:<32} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
+            lines.append(f"  {row['case']:<38} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
     return lines
 
 
@@ -204,7 +217,7 @@ def main(argv=None) -> None:
     parser.add_argument("--quick", action="store_true", help="small batches and short trials: under a minute")
     parser.add_argument("--out", help="write the rows as JSON to this file")
     args = parser.parse_args(argv)
-    print(f"{'case':<32}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
+    print(f"{'case':<38}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
           f"{'ratio_vs_replay':>16}")
     rows = run(args.quick)
     print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")
@@ -213,7 +226,7 @@ def main(argv=None) -> None:
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
               f" ({contact['held']}/40 held)")
-    print("\n".join(early_end(rows) + budget(rows)))
+    print("\n".join(early_end(rows) + fused(rows) + budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:
             json.dump(rows, stream, indent=1)

@@ -16,7 +16,9 @@ Order of calls, for one experiment:
 - per evaluation (`farsa.rollout`): `Simulation.reset`, `Task.reset`, `Simulation.forward`,
   each device's `reset`, `Network.load_team`; per control step: sensors `read`, the network
   `step_team`, actuators `write`, `Simulation.step(ids)`, `Task.step`, `Task.still_running`;
-  at the end `Task.score`.
+  at the end `Task.score`. Where every part offers a `kernel` (and nothing observes the
+  steps), an engine with `Simulation.run_trials` runs all the control steps of each
+  simulation in one compiled loop instead, calling the same work per simulation.
 """
 
 from __future__ import annotations
@@ -36,6 +38,19 @@ from .errors import FarsaError, require
 @dataclasses.dataclass
 class ComponentConfig:
     name: str = "???"
+
+
+@dataclasses.dataclass(frozen=True)
+class Kernel:
+    """A component's batched work for one simulation, compiled: `function` is a numba njit
+    function called as function(b, ..., args) inside an engine's loop over simulations b
+    (each kind's `kernel` says the arguments), `args` a tuple of its arrays and numbers.
+    It must compute what the numpy method does, in the same order of operations. `sites`:
+    the site ids it reads, where it reads any (the loop keeps only those current)."""
+
+    function: Any
+    args: tuple
+    sites: tuple = ()
 
 
 @dataclasses.dataclass
@@ -211,11 +226,19 @@ class Sensor(Device, abc.ABC):
     def read(self, sim, out: np.ndarray) -> None:
         """Write this sensor's (rows, size) values, in [0, 1], into out."""
 
+    def kernel(self) -> Kernel | None:
+        """`read` for one simulation: function(b, site_xpos, out (size,), args); None: none."""
+        return None
+
 
 class Actuator(Device, abc.ABC):
     @abc.abstractmethod
     def write(self, sim, command: np.ndarray) -> None:
         """Apply motor-neuron outputs, (rows, size) in [0, 1], to the simulations."""
+
+    def kernel(self) -> Kernel | None:
+        """`write` for one simulation: function(b, command (size,), ctrl (nsim, nu), args); None: none."""
+        return None
 
 
 # -- engine ---------------------------------------------------------------------------
@@ -253,6 +276,14 @@ class Simulation(abc.ABC):
     @abc.abstractmethod
     def field(self, name: str) -> np.ndarray:
         """A live (nsim, ...) MjData field beyond the standard ones (sensordata, ...)."""
+
+    def run_trials(self, steps: int, sensor: Kernel, network: Kernel, actuator: Kernel, task: Kernel,
+                   inputs: np.ndarray, outputs: np.ndarray) -> int | None:
+        """Run up to `steps` control steps of every simulation in one compiled loop, each
+        simulation on its own (read, network, write, step, then the task's kernel says whether
+        it goes on), with the network's rows in inputs and outputs; return the steps run.
+        None: this engine cannot (the step loop of farsa.rollout runs instead)."""
+        return None
 
 
 class Engine(Component, abc.ABC):
@@ -298,6 +329,10 @@ class Neuron(Component, abc.ABC):
     def activate(self, net: np.ndarray, previous: np.ndarray, params: np.ndarray | None) -> np.ndarray:
         """Output from net input (P, T, n), the previous output and per-neuron params (P, 1, n, k)."""
 
+    def kernel(self):
+        """`activate` for one neuron, compiled: a numba function (net, previous, params (k,)) -> output; None: none."""
+        return None
+
 
 class Network(Component, abc.ABC):
     """A controller with evolvable parameters: sensor values in, motor commands out.
@@ -333,6 +368,11 @@ class Network(Component, abc.ABC):
     def hidden_state(self, row: int) -> np.ndarray:
         """The internal neurons' outputs on one row (replays and plots); none by default."""
         return np.zeros(0)
+
+    def kernel(self) -> Kernel | None:
+        """After load: `step` for one row, function(b, inputs (n_in,), outputs (n_out,), args),
+        keeping its state in arrays of args; None: none."""
+        return None
 
     def neuron_labels(self) -> list[str]:
         """Every neuron a lesion or clamp can name."""
@@ -419,6 +459,11 @@ class Task(WorldPart, abc.ABC):
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """After Task.step: the simulations to keep stepping, or None for all (an early end)."""
+        return None
+
+    def kernel(self) -> Kernel | None:
+        """After reset: `step` and `still_running` for one simulation, function(b, qpos, step,
+        args) -> whether it goes on; None: none (a task that records per step needs one to be fused)."""
         return None
 
     @abc.abstractmethod

@@ -25,7 +25,7 @@ class Rollout:
         self.task, self.sensors, self.actuators, self.network, self.team = task, sensors, actuators, network, team
         self.qpos0 = qpos0
         self.sensor_slices, self.actuator_slices = _slices(sensors), _slices(actuators)
-        self._inputs = None
+        self._inputs = self._outputs = None
 
     def run(self, sim: Simulation, params: np.ndarray, trials: dict, curriculum: dict, controller=None, observer=None):
         """Returns fitness per individual (P,), per trial (P, T), the task's details (each (P, T)),
@@ -50,6 +50,29 @@ class Rollout:
             device.reset(sim)
         if controller is None:
             self.network.load_team(params, self.team, count)
+        steps_run = self._compiled(sim, inputs) if controller is None and observer is None else None
+        if steps_run is None:
+            steps_run = self._step_loop(sim, inputs, controller, observer)
+        per_trial, details = task.score(sim, trials, curriculum)
+        per_trial[sim.failed | ~np.isfinite(per_trial)] = task.worst_trial_fitness
+        per_trial = per_trial.reshape(individuals, count)
+        details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
+        details["unstable"] = sim.failed.reshape(individuals, count).copy()
+        return per_trial.sum(axis=1), per_trial, details, steps_run
+
+    def _compiled(self, sim: Simulation, inputs: np.ndarray) -> int | None:
+        """The whole trials in the engine's compiled loop, where every part has a kernel; else None."""
+        if len(self.sensors) != 1 or len(self.actuators) != 1 or self.team.robots != 1:
+            return None
+        kernels = (self.sensors[0].kernel(), self.network.kernel(), self.actuators[0].kernel(), self.task.kernel())
+        if any(kernel is None for kernel in kernels):
+            return None
+        if self._outputs is None or len(self._outputs) != len(inputs):
+            self._outputs = np.zeros((len(inputs), self.network.n_out))
+        return sim.run_trials(self.task.trial_steps, *kernels, inputs, self._outputs)
+
+    def _step_loop(self, sim: Simulation, inputs: np.ndarray, controller, observer) -> int:
+        task, nsim = self.task, sim.nsim
         active, steps_run = None, 0  # active: the simulations still running; None: all
         if observer is not None:
             observer(-1, sim, inputs, None)
@@ -67,9 +90,4 @@ class Rollout:
             active = task.still_running(sim, step)
             if active is not None and len(active) == 0:
                 break
-        per_trial, details = task.score(sim, trials, curriculum)
-        per_trial[sim.failed | ~np.isfinite(per_trial)] = task.worst_trial_fitness
-        per_trial = per_trial.reshape(individuals, count)
-        details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
-        details["unstable"] = sim.failed.reshape(individuals, count).copy()
-        return per_trial.sum(axis=1), per_trial, details, steps_run
+        return steps_run

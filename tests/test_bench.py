@@ -28,7 +28,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
         else:  # the same physics: farsa's sensors, network and actuators add little to it
             # (0.6-1.4 measured; a farsa that doubled the cost of a step would fall below 0.5)
             assert row["ratio_vs_replay"] > 0.5, row
-    assert "full reaching replication" in result.stdout and "ended once the ball is lost" in result.stdout
+    assert "full reaching replication" in result.stdout and "one compiled loop" in result.stdout and "ended once the ball is lost" in result.stdout
     steps_run = {(row["case"], row["threads"]): row.get("steps_run") for row in rows}
     for threads in {row["threads"] for row in rows}:
         assert steps_run["reach_grasp-dynamic", threads] == 1  # run to the end
@@ -37,5 +37,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
     for threads in {row["threads"] for row in rows}:
         # the kinematic engines against MuJoCo physics on the same case: by far the faster
         assert speed["reach-kinematic", threads] > 3 * speed["reach-dynamic", threads]
+        # whole trials in one compiled loop against the step loop, on the same case
+        assert speed["reach-kinematic+early-end", threads] > 1.3 * speed["reach-kinematic+early-end+step-loop", threads]
         assert speed["discrimination-kinematic2d", threads] > 3 * speed["discrimination-dynamic", threads]
 

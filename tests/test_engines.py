@@ -69,3 +69,36 @@ def test_early_end_stops_trials_that_settle():
     hold = lambda step, inputs: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
     experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=hold)
     assert experiment.steps_run == 24 * 10  # 10 still steps, then every trial ended
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("encoding", ["steady", "unsteady"])
+def test_fused_trials_compute_what_the_step_loop_does(encoding, threads, monkeypatch):
+    """engine.fused runs each reach trial in one compiled loop; the step loop is the reference."""
+    params = np.random.default_rng(4).uniform(-5, 5, (5, 46))
+    runs = {}
+    for fused in (False, True):
+        experiment = farsa.compile(farsa.compose(REACH + [f"task.encoding={encoding}", f"engine.fused={fused}",
+                                                          f"engine.threads={threads}"]))
+        if fused:  # the compiled loop, not the step loop, ran every trial
+            monkeypatch.setattr(type(experiment.engine.start(experiment.model, 1)), "step", None)
+        fitness, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(2)))
+        sim = experiment.simulation
+        runs[fused] = (per_trial, details["distance"], experiment.steps_run, sim.qpos.copy(), sim.site_xpos.copy(),
+                       experiment.actuators[0].target.copy())
+    (per_trial, distance, steps, qpos, sites, _), fused = runs[False], runs[True]
+    np.testing.assert_allclose(fused[0], per_trial, rtol=1e-12)  # numpy's matmul and numba's loop round apart
+    np.testing.assert_allclose(fused[1], distance, rtol=1e-9, atol=1e-13)
+    assert fused[2] == steps < 5 * 24 * experiment.task.trial_steps  # the same early ends, and some
+    np.testing.assert_allclose(fused[3], qpos, atol=1e-12)
+    np.testing.assert_allclose(fused[4], sites, atol=1e-12)  # every site is current at the end, not only the read ones
+    assert np.ptp(distance) > 0.05
+
+
+def test_fused_trials_give_way_to_the_step_loop_for_a_clamp():
+    params = np.random.default_rng(4).uniform(-5, 5, (2, 46))
+    results = []
+    for fused in (False, True):
+        experiment = farsa.compile(farsa.compose(REACH + [f"engine.fused={fused}", "+network.clamp={motor.0: 0.5}"]))
+        results.append(experiment.evaluate(params, experiment.training_trials(np.random.default_rng(2)))[1])
+    np.testing.assert_array_equal(results[0], results[1])  # both ran the step loop

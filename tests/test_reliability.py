@@ -35,9 +35,9 @@ def _wait_for_generation(run_dir, generation, process, timeout=300):
     raise AssertionError(f"the run never reached generation {generation}")
 
 
-def _small_reach(engine, trials, duration):
+def _small_reach(engine, trials, duration, *extra):
     return farsa.compile(farsa.compose(["+robot=icub", "+task=reach", f"task.trials={trials}", f"task.duration_s={duration}",
-                                        f"engine={engine}"]))
+                                        f"engine={engine}", *extra]))
 
 
 def _trajectory(run_dir):
@@ -152,7 +152,7 @@ def test_a_torn_log_is_read_and_recovered(tmp_path):
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
 def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
-    experiment = _small_reach(engine, 6, 2)
+    experiment = _small_reach(engine, 6, 2, *(["engine.fused=false"] if engine == "kinematic" else []))
     params = np.random.default_rng(0).uniform(-5, 5, (3, 46))
     trials = experiment.training_trials(np.random.default_rng(1))
     _, clean, _ = experiment.evaluate(params, trials)
@@ -168,6 +168,18 @@ def test_a_nan_in_one_simulation_ends_only_its_trial(engine):
     assert details["unstable"].sum() == 1 and details["unstable"][0, 0]
     assert per_trial[0, 0] == experiment.task.worst_trial_fitness
     np.testing.assert_array_equal(per_trial.ravel()[1:], clean.ravel()[1:])
+
+
+def test_a_nan_in_the_fused_loop_ends_only_its_trials():
+    experiment = _small_reach("kinematic", 6, 2)  # engine.fused: whole trials in one compiled loop
+    params = np.random.default_rng(0).uniform(-5, 5, (3, 46))
+    trials = experiment.training_trials(np.random.default_rng(1))
+    _, clean, _ = experiment.evaluate(params, trials)
+    trials["targets"][2] = np.nan  # trial 2's sensor reads NaN, and so do its motors, for every individual
+    _, per_trial, details = experiment.evaluate(params, trials)
+    assert details["unstable"].sum() == 3 and details["unstable"][:, 2].all()
+    assert (per_trial[:, 2] == experiment.task.worst_trial_fitness).all()
+    np.testing.assert_array_equal(np.delete(per_trial, 2, axis=1), np.delete(clean, 2, axis=1))
 
 
 def test_mujoco_resetting_a_blown_up_simulation_ends_only_its_trial_and_is_counted():

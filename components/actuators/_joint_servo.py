@@ -5,9 +5,10 @@ from __future__ import annotations
 import dataclasses
 from typing import Dict, List
 
+import numba
 import numpy as np
 
-from farsa.interfaces import Actuator, DeviceConfig, PerJoint
+from farsa.interfaces import Actuator, DeviceConfig, Kernel, PerJoint
 
 
 @dataclasses.dataclass
@@ -54,3 +55,15 @@ class JointServo(PerJoint, Actuator):
         self.target += velocity_fraction * self.max_step
         np.clip(self.target, self.low, self.high, out=self.target)
         sim.ctrl[:, self.ctrl_ids] = self.target
+
+    def servo_kernel(self, function, *extra) -> Kernel:
+        """A kernel of `function`(b, command, ctrl, args) whose args are the servo's and then `extra`."""
+        return Kernel(function, (self.target, self.ctrl_ids, self.low, self.high, self.max_step, *extra))
+
+
+@numba.njit(cache=True)
+def apply_one(b, j, velocity_fraction, ctrl, target, ctrl_ids, low, high, max_step):  # pragma: no cover - compiled
+    """JointServo.apply for joint j of simulation b."""
+    moved = target[b, j] + velocity_fraction * max_step
+    target[b, j] = min(max(moved, low[j]), high[j])
+    ctrl[b, ctrl_ids[j]] = target[b, j]

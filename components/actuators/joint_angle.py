@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 
+import numba
 import numpy as np
 
 from farsa.registry import register
 
-from ._joint_servo import JointServo, JointServoConfig
+from ._joint_servo import JointServo, JointServoConfig, apply_one
 
 
 @dataclasses.dataclass
@@ -29,3 +30,15 @@ class JointAngle(JointServo):
         desired = self.low + command * (self.high - self.low)
         speed = self.cfg.gain * (desired - self.target) * self.control_dt / self.max_step
         self.apply(sim, np.clip(speed, -1.0, 1.0))
+
+    def kernel(self):
+        return self.servo_kernel(_write_one, self.cfg.gain, self.control_dt)
+
+
+@numba.njit(cache=True)
+def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
+    target, ctrl_ids, low, high, max_step, gain, control_dt = args
+    for j in range(command.shape[0]):
+        desired = low[j] + command[j] * (high[j] - low[j])
+        speed = gain * (desired - target[b, j]) * control_dt / max_step
+        apply_one(b, j, min(max(speed, -1.0), 1.0), ctrl, target, ctrl_ids, low, high, max_step)

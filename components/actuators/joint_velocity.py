@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 
+import numba
+
 from farsa.registry import register
 
-from ._joint_servo import JointServo, JointServoConfig
+from ._joint_servo import JointServo, JointServoConfig, apply_one
 
 
 @dataclasses.dataclass
@@ -20,3 +22,13 @@ class JointVelocity(JointServo):
 
     def write(self, sim, command) -> None:
         self.apply(sim, 2.0 * command - 1.0)
+
+    def kernel(self):
+        return self.servo_kernel(_write_one)
+
+
+@numba.njit(cache=True)
+def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
+    target, ctrl_ids, low, high, max_step = args
+    for j in range(command.shape[0]):
+        apply_one(b, j, 2.0 * command[j] - 1.0, ctrl, target, ctrl_ids, low, high, max_step)

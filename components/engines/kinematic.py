@@ -9,11 +9,17 @@ are mocap bodies: the reach task, not the grasp (which needs contacts).
 The chain is walked by a numba kernel, in parallel over simulations: measured here it
 is about 25x faster than the same chain in batched numpy (3x3 matrix stacks) and 30x
 faster than mujoco.batch's forward(), which also runs collision detection.
+
+Where the sensor, network, actuator and task each offer a kernel (the reach task does),
+`run_trials` runs each simulation's whole trial in one compiled loop (`fused`): no numpy
+temporaries between the parts, and a trial that ends early costs nothing after.
 """
 
 from __future__ import annotations
 
+import concurrent.futures
 import dataclasses
+import warnings
 
 import mujoco
 import numba
@@ -30,6 +36,7 @@ from ._batch import ArraySimulation, numba_threads, running
 class KinematicEngineConfig(ComponentConfig):
     name: str = "kinematic"
     threads: int = 0  # 0: every core
+    fused: bool = True  # whole trials in one compiled loop where every part has a kernel
 
 
 def _quat_to_matrix(quat: np.ndarray) -> np.ndarray:
@@ -66,19 +73,19 @@ class KinematicEngine(Engine):
                                  f"{np.count_nonzero(model.jnt_bodyid == body)}")
 
     def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> "KinematicSimulation":
-        return KinematicSimulation(model, nsim, self.threads, self.control_dt)  # check() passed at compile time
+        return KinematicSimulation(model, nsim, self.threads, self.control_dt, self.cfg.fused)  # check() passed at compile time
 
     def describe(self) -> dict:
         return {"name": self.name, "servos": "ideal (angle = target)", "kinematics": "numba kernel, parallel over simulations",
-                "threads": self.threads}
+                "threads": self.threads, "fused": self.cfg.fused}
 
 
 class KinematicSimulation(ArraySimulation):
     engine_name = "kinematic"
 
-    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, control_dt: float):
+    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, control_dt: float, fused: bool = True):
         super().__init__(model, nsim, threads)
-        self.control_dt = control_dt
+        self.control_dt, self.fused = control_dt, fused
         self.xpos = np.zeros((nsim, model.nbody, 3))
         self.xmat = np.tile(np.eye(3), (nsim, model.nbody, 1, 1))
         self.servo_qpos = model.jnt_qposadr[model.actuator_trnid[:, 0]]
@@ -92,14 +99,15 @@ class KinematicSimulation(ArraySimulation):
             joint_adr[body] = model.jnt_qposadr[joint]
             axis[body] = model.jnt_axis[joint] / np.linalg.norm(model.jnt_axis[joint])
             anchor[body] = model.jnt_pos[joint]
-        self._arrays = (parent, model.body_pos.copy(), rot, model.body_mocapid.astype(np.int64), joint_adr, axis, anchor,
-                        model.site_bodyid.astype(np.int64), model.site_pos.copy())
+        self._chain = (parent, model.body_pos.copy(), rot, model.body_mocapid.astype(np.int64), joint_adr, axis, anchor)
+        self._sites = (np.arange(model.nsite), model.site_bodyid.astype(np.int64), model.site_pos.copy())
 
     def forward(self) -> None:
         self._forward(None)
 
     def _forward(self, ids) -> None:
-        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, self._active(ids), *self._arrays)
+        _forward_kinematics(self.qpos, self.mocap_pos, self.xpos, self.xmat, self.site_xpos, self._active(ids), self._chain,
+                            self._sites)
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are."""
@@ -114,28 +122,78 @@ class KinematicSimulation(ArraySimulation):
         self.qpos[self.failed] = np.nan_to_num(self.qpos[self.failed])
         self._forward(ids)
 
+    def run_trials(self, steps, sensor, network, actuator, task, inputs, outputs):
+        if not self.fused or self.failed.any():
+            return None
+        steps_run = np.zeros(self.nsim, dtype=np.int64)
+        read = np.array(sorted({*sensor.sites, *task.sites}), dtype=np.int64)  # the sites kept current in the loop
+        args = (steps, self.qpos, self.qvel, self.ctrl, self.mocap_pos, self.xpos, self.xmat, self.site_xpos,
+                self.failed, self.servo_qpos, self.servo_dof, self.control_dt, self._chain, (read, *self._sites[1:]),
+                inputs, outputs, sensor.function, sensor.args, network.function, network.args, actuator.function,
+                actuator.args, task.function, task.args, steps_run)
+        with warnings.catch_warnings():  # numba calls passing functions as arguments experimental; farsa's tests cover it
+            warnings.simplefilter("ignore", numba.NumbaExperimentalFeatureWarning)
+            if self.threads == 1:
+                _run_trials(0, 1, *args)
+            else:
+                with concurrent.futures.ThreadPoolExecutor(self.threads) as pool:
+                    list(pool.map(lambda first: _run_trials(first, self.threads, *args), range(self.threads)))
+        self._forward(None)  # every site, as the step loop leaves them
+        return int(steps_run.sum())
+
 
 @numba.njit(parallel=True, cache=True)
-def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, parent, body_pos, body_rot, mocap, joint_adr,
-                        axis, anchor, site_body, site_pos):  # pragma: no cover - compiled
-    nsim, nbody, nsite = qpos.shape[0], parent.shape[0], site_body.shape[0]
-    for b in numba.prange(nsim):
-        if not active[b]:
-            continue
-        for i in range(1, nbody):
-            if mocap[i] >= 0:
-                xpos[b, i, :] = mocap_pos[b, mocap[i], :]
-                xmat[b, i, :, :] = body_rot[i]
-                continue
-            p = parent[i]
+def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, chain, sites):  # pragma: no cover - compiled
+    for b in numba.prange(qpos.shape[0]):
+        if active[b]:
+            _forward_one(b, qpos, mocap_pos, xpos, xmat, site_xpos, chain, sites)
+
+
+def _trials(first, stride, steps, qpos, qvel, ctrl, mocap_pos, xpos, xmat, site_xpos, failed, servo_qpos, servo_dof, control_dt,
+                chain, sites, inputs, outputs, sense, sense_args, think, think_args, act, act_args, goes_on, task_args,
+                steps_run):  # pragma: no cover - compiled
+    """The trials of simulations first, first + stride, ..., as the step loop runs them: read, network, write,
+    step, task."""
+    for b in range(first, qpos.shape[0], stride):
+        for step in range(steps):
+            sense(b, site_xpos, inputs[b], sense_args)
+            think(b, inputs[b], outputs[b], think_args)
+            act(b, outputs[b], ctrl, act_args)
+            for j in range(len(servo_qpos)):  # ideal servos: the angle is the target
+                previous = qpos[b, servo_qpos[j]]
+                qpos[b, servo_qpos[j]] = ctrl[b, j]
+                qvel[b, servo_dof[j]] = (qpos[b, servo_qpos[j]] - previous) / control_dt
+            for j in range(qpos.shape[1]):
+                if not np.isfinite(qpos[b, j]):
+                    failed[b] = True
+            if failed[b]:  # a NaN command ends only its own trial
+                for j in range(qpos.shape[1]):
+                    qpos[b, j] = np.nan_to_num(qpos[b, j])
+            _forward_one(b, qpos, mocap_pos, xpos, xmat, site_xpos, chain, sites)
+            steps_run[b] += 1
+            if failed[b] or not goes_on(b, qpos, step, task_args):
+                break
+
+
+# compiled for the kernels it is given (first-class functions: not cacheable), once a process: a few seconds
+# serial, 3x that with parallel=True, so threads run it on interleaved simulations instead (it holds no GIL)
+_run_trials = numba.njit(nogil=True)(_trials)
+
+
+@numba.njit(cache=True)
+def _forward_one(b, qpos, mocap_pos, xpos, xmat, site_xpos, chain, sites):  # pragma: no cover - compiled
+    """Body frames of simulation b, and the frames of the sites listed in sites[0]."""
+    parent, body_pos, body_rot, mocap, joint_adr, axis, anchor = chain
+    which, site_body, site_pos = sites
+    for i in range(1, parent.shape[0]):
+        if mocap[i] >= 0:
             for r in range(3):
-                xpos[b, i, r] = xpos[b, p, r] + xmat[b, p, r, 0] * body_pos[i, 0] + xmat[b, p, r, 1] * body_pos[i, 1] \
-                    + xmat[b, p, r, 2] * body_pos[i, 2]
+                xpos[b, i, r] = mocap_pos[b, mocap[i], r]
                 for c in range(3):
-                    xmat[b, i, r, c] = xmat[b, p, r, 0] * body_rot[i, 0, c] + xmat[b, p, r, 1] * body_rot[i, 1, c] \
-                        + xmat[b, p, r, 2] * body_rot[i, 2, c]
-            if joint_adr[i] < 0:
-                continue
+                    xmat[b, i, r, c] = body_rot[i, r, c]
+            continue
+        p, hinge = parent[i], joint_adr[i] >= 0
+        if hinge:
             x, y, z = axis[i, 0], axis[i, 1], axis[i, 2]
             angle = qpos[b, joint_adr[i]]
             co, si = np.cos(angle), np.sin(angle)
@@ -143,16 +201,23 @@ def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, parent, 
             t00, t01, t02 = t * x * x + co, t * x * y - si * z, t * x * z + si * y
             t10, t11, t12 = t * x * y + si * z, t * y * y + co, t * y * z - si * x
             t20, t21, t22 = t * x * z - si * y, t * y * z + si * x, t * z * z + co
-            for r in range(3):
-                a0, a1, a2 = xmat[b, i, r, 0], xmat[b, i, r, 1], xmat[b, i, r, 2]
+        for r in range(3):
+            m0, m1, m2 = xmat[b, p, r, 0], xmat[b, p, r, 1], xmat[b, p, r, 2]
+            position = xpos[b, p, r] + m0 * body_pos[i, 0] + m1 * body_pos[i, 1] + m2 * body_pos[i, 2]
+            a0 = m0 * body_rot[i, 0, 0] + m1 * body_rot[i, 1, 0] + m2 * body_rot[i, 2, 0]
+            a1 = m0 * body_rot[i, 0, 1] + m1 * body_rot[i, 1, 1] + m2 * body_rot[i, 2, 1]
+            a2 = m0 * body_rot[i, 0, 2] + m1 * body_rot[i, 1, 2] + m2 * body_rot[i, 2, 2]
+            if hinge:
                 n0 = a0 * t00 + a1 * t10 + a2 * t20
                 n1 = a0 * t01 + a1 * t11 + a2 * t21
                 n2 = a0 * t02 + a1 * t12 + a2 * t22
                 # a joint anchored off the body origin moves the origin as it turns
-                xpos[b, i, r] += (a0 - n0) * anchor[i, 0] + (a1 - n1) * anchor[i, 1] + (a2 - n2) * anchor[i, 2]
-                xmat[b, i, r, 0], xmat[b, i, r, 1], xmat[b, i, r, 2] = n0, n1, n2
-        for s in range(nsite):
-            j = site_body[s]
-            for r in range(3):
-                site_xpos[b, s, r] = xpos[b, j, r] + xmat[b, j, r, 0] * site_pos[s, 0] + xmat[b, j, r, 1] * site_pos[s, 1] \
-                    + xmat[b, j, r, 2] * site_pos[s, 2]
+                position += (a0 - n0) * anchor[i, 0] + (a1 - n1) * anchor[i, 1] + (a2 - n2) * anchor[i, 2]
+                a0, a1, a2 = n0, n1, n2
+            xpos[b, i, r] = position
+            xmat[b, i, r, 0], xmat[b, i, r, 1], xmat[b, i, r, 2] = a0, a1, a2
+    for s in which:
+        j = site_body[s]
+        for r in range(3):
+            site_xpos[b, s, r] = xpos[b, j, r] + xmat[b, j, r, 0] * site_pos[s, 0] + xmat[b, j, r, 1] * site_pos[s, 1] \
+                + xmat[b, j, r, 2] * site_pos[s, 2]

@@ -15,15 +15,17 @@ The forward pass runs on (P individuals, T trials) at once.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 from typing import Any, Dict, List
 
+import numba
 import numpy as np
 
 from farsa import registry
-from farsa.interfaces import ComponentConfig, Network
+from farsa.interfaces import ComponentConfig, Kernel, Network
 from farsa.errors import FarsaError, closest, require
-from ..neurons.logistic import logistic
+from ..neurons.logistic import logistic, logistic_one
 
 
 @dataclasses.dataclass
@@ -174,6 +176,19 @@ class Layered(Network):
         self._apply_clamp("motor", self.motor)
         return self.motor.reshape(self.P * self.T, self.n_out)
 
+    def kernel(self) -> Kernel | None:
+        """`step` for one row, where no circuit or clamp is in play and the hidden neuron has a kernel."""
+        activate = self.neuron.kernel()
+        if self.circuits or self._clamp or activate is None:
+            return None
+        P, h = self.P, self.n_hidden
+        params = np.zeros((P, h, 0)) if self.hidden_params is None else self.hidden_params.reshape(P, h, -1)
+        w_in = self.w_in_hidden if h else np.zeros((P, self.n_in, 0))
+        hidden = self.hidden.reshape(P * self.T, h)  # views: the state stays the network's own
+        motor = self.motor.reshape(P * self.T, self.n_out)
+        return Kernel(_step_kernel(activate), (self.T, w_in, self.b_hidden.reshape(P, h), params, self.w_out,
+                                               self.b_out.reshape(P, self.n_out), hidden, motor))
+
     def hidden_state(self, row: int) -> np.ndarray:
         return np.array(self.hidden[row // self.T, row % self.T], dtype=float) if self.n_hidden else np.zeros(0)
 
@@ -198,3 +213,27 @@ class Layered(Network):
             } | {"frozen": int((~self.free).sum())},
             "num_parameters": self.num_parameters,
         }
+
+
+@functools.lru_cache(maxsize=None)
+def _step_kernel(activate):
+    """Layered.step for one row b, with this hidden neuron (one compiled function per neuron type)."""
+
+    @numba.njit
+    def step(b, x, out, args):  # pragma: no cover - compiled
+        copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
+        p, h = b // copies, hidden.shape[1]
+        layer = hidden[b] if h else x  # what feeds the motors
+        for j in range(h):
+            net = 0.0
+            for i in range(x.shape[0]):
+                net += x[i] * w_in[p, i, j]
+            hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params[p, j])
+        for k in range(out.shape[0]):
+            net = 0.0
+            for j in range(layer.shape[0]):
+                net += layer[j] * w_out[p, j, k]
+            out[k] = logistic_one(net + b_out[p, k])
+            motor[b, k] = out[k]
+
+    return step

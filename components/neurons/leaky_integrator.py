@@ -4,10 +4,11 @@ The time constant a is evolved per neuron; as in FARSA it is decoded from a para
 in [-5, 5] as |p| / 5, so a lies in [0, 1].
 """
 
+import numba
 import numpy as np
 
 from farsa.interfaces import Neuron
-from .logistic import logistic
+from .logistic import logistic, logistic_one
 from farsa.registry import register
 
 PARAMETER_RANGE = 5.0
@@ -21,3 +22,12 @@ class LeakyIntegrator(Neuron):
     def activate(self, net, previous, params):
         alpha = np.minimum(np.abs(params[..., 0]) / PARAMETER_RANGE, 1.0)
         return alpha * previous + (1.0 - alpha) * logistic(net)
+
+    def kernel(self):
+        return _activate_one
+
+
+@numba.njit(cache=True)
+def _activate_one(net, previous, params):  # pragma: no cover - compiled
+    alpha = min(abs(params[0]) / PARAMETER_RANGE, 1.0)
+    return alpha * previous + (1.0 - alpha) * logistic_one(net)

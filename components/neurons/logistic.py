@@ -1,5 +1,6 @@
 """The logistic neuron of paper eq. 1: o = 1 / (1 + e^-net)."""
 
+import numba
 import numpy as np
 
 from farsa.interfaces import Neuron
@@ -11,7 +12,20 @@ def logistic(z: np.ndarray) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.clip(z, -60.0, 60.0)))
 
 
+@numba.njit(cache=True)
+def logistic_one(z):  # pragma: no cover - compiled
+    return 1.0 / (1.0 + np.exp(-min(max(z, -60.0), 60.0)))
+
+
+@numba.njit(cache=True)
+def _activate_one(net, previous, params):  # pragma: no cover - compiled
+    return logistic_one(net)
+
+
 @register("neuron", "logistic")
 class Logistic(Neuron):
     def activate(self, net, previous, params):
         return logistic(net)
+
+    def kernel(self):
+        return _activate_one

@@ -1,5 +1,6 @@
 """The binary threshold neuron: 1 when the net input is positive, else 0."""
 
+import numba
 
 from farsa.interfaces import Neuron
 from farsa.registry import register
@@ -9,3 +10,11 @@ from farsa.registry import register
 class Threshold(Neuron):
     def activate(self, net, previous, params):
         return (net > 0.0).astype(net.dtype)
+
+    def kernel(self):
+        return _activate_one
+
+
+@numba.njit(cache=True)
+def _activate_one(net, previous, params):  # pragma: no cover - compiled
+    return 1.0 if net > 0.0 else 0.0

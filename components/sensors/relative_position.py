@@ -9,9 +9,10 @@ from __future__ import annotations
 import dataclasses
 from typing import List, Optional
 
+import numba
 import numpy as np
 
-from farsa.interfaces import DeviceConfig, Sensor
+from farsa.interfaces import DeviceConfig, Kernel, Sensor
 from farsa.errors import FarsaError
 from farsa.registry import register
 
@@ -66,6 +67,21 @@ class RelativePosition(Sensor):
         out *= self.scale
         np.clip(out, 0.0, 1.0, out=out)
 
+    def kernel(self) -> Kernel:
+        origin = -1 if self.origin_id is None else self.origin_id
+        base = np.zeros(3) if self.origin_id is not None else self.base
+        return Kernel(_read_one, (self.point_id, origin, base, self.low, self.scale),
+                      sites=(self.point_id,) if origin < 0 else (self.point_id, origin))
+
     def describe(self) -> dict:
         return super().describe() | {"origin": self.cfg.origin, "low_m": self.low.round(4).tolist(),
                                      "high_m": (self.low + 1 / self.scale).round(4).tolist()}
+
+
+@numba.njit(cache=True)
+def _read_one(b, site_xpos, out, args):  # pragma: no cover - compiled
+    point, origin, base, low, scale = args
+    for axis in range(3):
+        start = base[axis] if origin < 0 else site_xpos[b, origin, axis]
+        value = (site_xpos[b, point, axis] - start - low[axis]) * scale[axis]
+        out[axis] = min(max(value, 0.0), 1.0)

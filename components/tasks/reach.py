@@ -16,9 +16,10 @@ from typing import Any, Dict, List
 
 import mujoco
 import mujoco.batch
+import numba
 import numpy as np
 
-from farsa.interfaces import Task, TaskConfig
+from farsa.interfaces import Kernel, Task, TaskConfig
 from farsa.errors import FarsaError, closest, require
 from farsa.registry import register
 
@@ -212,6 +213,11 @@ class Reach(Task):
         moving = self.still_for < self.settle_steps
         return None if moving.all() else np.flatnonzero(moving)
 
+    def kernel(self) -> Kernel:
+        """still_running for one simulation (reaching records nothing per step)."""
+        return Kernel(_still_running_one, (self.settle_steps, self.settle_qpos, self.settle_limit, self.still_for,
+                                           self.previous))
+
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         """Per-simulation fitness (eq. 2 terms) and the final distances."""
         distance = np.linalg.norm(sim.site_xpos[:, self.hand_site] - sim.mocap_pos[:, self.target_mocap], axis=1)
@@ -257,3 +263,16 @@ class Reach(Task):
             "trial_steps": self.trial_steps,
             "control_hz": self.cfg.control_hz,
         }
+
+
+@numba.njit(cache=True)
+def _still_running_one(b, qpos, step, args):  # pragma: no cover - compiled
+    settle_steps, settle_qpos, limit, still_for, previous = args
+    if settle_steps <= 0:
+        return True
+    moved = 0.0
+    for j in range(settle_qpos.shape[0]):
+        moved = max(moved, abs(qpos[b, settle_qpos[j]] - previous[b, j]))
+        previous[b, j] = qpos[b, settle_qpos[j]]
+    still_for[b] = still_for[b] + 1 if moved < limit else 0
+    return still_for[b] < settle_steps

@@ -5,3 +5,4 @@ defaults:
 
 name: kinematic
 threads: 0  # 0: all cores
+fused: true  # each trial in one compiled loop where every part has a kernel (reach); false: the step loop
