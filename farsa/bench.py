@@ -120,6 +120,9 @@ CASES = {
     "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false"], 40),
     # a trial ends once its ball is lost (off the table or out of reach)
     "reach_grasp-dynamic+early-end": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
+    # the grasp physics at 6 steps of 8.3 ms per 50 ms control step instead of 10 of 5 ms (README: what holds)
+    "reach_grasp-dynamic+6-substeps": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
+                                        "engine.substeps=6"], 40),
     # the wheeled examples, with their own trial counts
     "discrimination-kinematic2d": (["+robot=khepera", "+task=discrimination"], 40),
     "discrimination-dynamic": (["+robot=khepera", "+task=discrimination", "engine=dynamic"], 40),
@@ -141,7 +144,9 @@ def run(quick: bool) -> list[dict]:
             experiment = compile_experiment(compose(cfg_overrides))
             nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
             steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
-            physics = experiment if "dynamic" in case else compile_experiment(compose(cfg_overrides + ["engine=dynamic"]))
+            kinematic_only = ("engine.fused=",)  # the raw and loop baselines run MuJoCo physics of the same case
+            physics = experiment if "dynamic" in case else compile_experiment(compose(
+                [o for o in cfg_overrides if not o.startswith(kinematic_only)] + ["engine=dynamic"]))
             raw = _raw_rate(physics, nsim, threads, 20 if quick else 60, repeats=2)
             loop = _loop_rate(physics, 100 if quick else 400)
             row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
@@ -181,26 +186,27 @@ def grasp_contact_rate(threads: int) -> dict:
             "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
 
 
-def early_end(rows: list[dict]) -> list[str]:
-    """What ending lost-ball grasp trials saves, from the two grasp rows of the same run."""
-    speed = {(row["case"], row["threads"]): row for row in rows}
-    lines = ["", "Grasp trials of random genomes, ended once the ball is lost, against run to the end:"]
-    for (case, threads), row in speed.items():
-        full = speed.get(("reach_grasp-dynamic", threads))
-        if case == "reach_grasp-dynamic+early-end" and full:
-            lines.append(f"  {threads} thread(s): {100 * row['steps_run']:.1f} % of the steps run, "
-                         f"{row['x_real_time'] / full['x_real_time']:.2f}x the rate")
-    return lines
+# (what is compared, the case, its baseline, whether to show the steps it ran), each from the same run
+COMPARISONS = [
+    ("Grasp trials of random genomes, ended once the ball is lost, against run to the end:",
+     "reach_grasp-dynamic+early-end", "reach_grasp-dynamic", True),
+    ("Grasp physics, 6 steps of 8.3 ms per control step against 10 of 5 ms (no early end in either):",
+     "reach_grasp-dynamic+6-substeps", "reach_grasp-dynamic", False),
+    ("Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:",
+     "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False),
+]
 
 
-def fused(rows: list[dict]) -> list[str]:
-    """What running each reach trial in one compiled loop gains over the step loop, from the same run."""
+def comparisons(rows: list[dict]) -> list[str]:
     speed = {(row["case"], row["threads"]): row for row in rows}
-    lines = ["", "Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:"]
-    for (case, threads), row in speed.items():
-        loop = speed.get((case + "+step-loop", threads))
-        if loop:
-            lines.append(f"  {threads} thread(s): {row['x_real_time'] / loop['x_real_time']:.2f}x the rate")
+    lines = []
+    for title, case, baseline, show_steps in COMPARISONS:
+        lines += ["", title]
+        for (name, threads), row in speed.items():
+            if name == case and (baseline, threads) in speed:
+                steps = f"{100 * row['steps_run']:.1f} % of the steps run, " if show_steps else ""
+                ratio = row["x_real_time"] / speed[baseline, threads]["x_real_time"]
+                lines.append(f"  {threads} thread(s): {steps}{ratio:.2f}x the rate")
     return lines
 
 
@@ -226,7 +232,7 @@ def main(argv=None) -> None:
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
               f" ({contact['held']}/40 held)")
-    print("\n".join(early_end(rows) + fused(rows) + budget(rows)))
+    print("\n".join(comparisons(rows) + budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:
             json.dump(rows, stream, indent=1)

@@ -16,21 +16,36 @@ def grasp_experiment():
     return farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", HOLD_5_S]))
 
 
+def placements(task) -> np.ndarray:
+    """20 balls: each area's centre and its four corners 2 cm out."""
+    corners = [(0, 0)] + [(sx * 0.02, sy * 0.02) for sx in (-1, 1) for sy in (-1, 1)]
+    return np.array([[x + dx, y + dy, task.cfg.table_top + task.cfg.ball_radius] for x, y in task.cfg.areas
+                     for dx, dy in corners])
+
+
 def scripted_grasp(experiment, balls):
     return experiment.evaluate(None, {"ball": balls}, controller=scripted_controller(experiment, balls))
 
 
 def test_scripted_grasp_lifts_ball(grasp_experiment):
-    task = grasp_experiment.task
-    corners = [(0, 0)] + [(sx * 0.02, sy * 0.02) for sx in (-1, 1) for sy in (-1, 1)]
-    balls = np.array([[x + dx, y + dy, task.cfg.table_top + task.cfg.ball_radius]
-                      for x, y in task.cfg.areas for dx, dy in corners])
+    balls = placements(grasp_experiment.task)
     _, per_trial, details = scripted_grasp(grasp_experiment, balls)
     held_above_start = details["o_z"][0] > 0.05  # 5 s after the table went, still lifted
     assert held_above_start.all(), f"dropped at {balls[~held_above_start]}"
     assert details["success"][0].all()
     assert (details["Q"][0] == 1).all() and (details["G"][0] == 1).all()
     assert (per_trial[0] > 1.8).all()
+
+
+@pytest.mark.slow
+def test_scripted_grasp_holds_at_6_substeps_but_not_5():
+    """engine.substeps=6 (8.3 ms, the bench's cheaper physics) holds all 20 placements; 5 (10 ms) drops some."""
+    held = {}
+    for substeps in (6, 5):
+        experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", HOLD_5_S, f"engine.substeps={substeps}"]))
+        _, _, details = scripted_grasp(experiment, placements(experiment.task))
+        held[substeps] = int(((details["o_z"][0] > 0.05) & details["success"][0].astype(bool)).sum())
+    assert held[6] == 20 and held[5] < 20, held
 
 
 def test_15_sensors_10_actuators_and_the_frozen_reflex(grasp_experiment):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from typing import Optional
 
 import mujoco
 import mujoco.batch
@@ -30,6 +31,7 @@ UNSTABLE_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.m
 class DynamicEngineConfig(ComponentConfig):
     name: str = "dynamic"
     timestep: float = 0.005  # s; 5 ms is stable for the iCub servos and the grasp contacts
+    substeps: Optional[int] = None  # physics steps per control step; set, it gives the timestep (control period / substeps)
     threads: int = 0  # 0: every core
     integrator: str = "implicitfast"
     cone: str = "elliptic"
@@ -42,14 +44,18 @@ class DynamicEngine(Engine):
 
     def configure(self, arena, control_dt: float) -> None:
         require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
-        substeps = control_dt / self.cfg.timestep
-        if self.cfg.timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
+        if self.cfg.substeps is not None:
+            require(self.cfg.substeps >= 1, "engine.substeps", "1 or more (or null: from engine.timestep)", self.cfg.substeps)
+        timestep = self.cfg.timestep if self.cfg.substeps is None else control_dt / self.cfg.substeps
+        substeps = control_dt / timestep
+        if timestep <= 0 or abs(substeps - round(substeps)) > 1e-6:
             raise FarsaError(
                 f"engine.timestep={self.cfg.timestep} must divide the control period {control_dt} s; "
                 f"try {control_dt / max(1, round(substeps))}"
             )
         self.substeps = int(round(substeps))
-        arena.option.timestep = self.cfg.timestep
+        self.timestep = timestep
+        arena.option.timestep = timestep
         arena.option.integrator = self.cfg.integrator
         arena.option.cone = self.cfg.cone
         arena.option.impratio = self.cfg.impratio
@@ -67,7 +73,7 @@ class DynamicEngine(Engine):
     def describe(self) -> dict:
         return {
             "name": self.name,
-            "timestep_s": self.cfg.timestep,
+            "timestep_s": self.timestep,
             "substeps_per_control_step": self.substeps,
             "threads": self.threads,
             "integrator": self.cfg.integrator,

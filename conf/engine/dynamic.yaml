@@ -5,6 +5,7 @@ defaults:
 
 name: dynamic
 timestep: 0.005  # s; must divide the task's control period
+substeps: null   # physics steps per control step; set, it gives the timestep (e.g. 6: 50/6 ms for the grasp)
 threads: 0       # 0: all cores
 integrator: implicitfast
 cone: elliptic
