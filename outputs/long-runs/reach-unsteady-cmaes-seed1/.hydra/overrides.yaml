@@ -1,0 +1,6 @@
+- seed=1
+- engine.threads=1
+- algorithm=cmaes
+- algorithm.generations=500
+- resume=true
+- +experiment=icub_reach

@@ -1,0 +1,5 @@
+- seed=1
+- engine.threads=1
+- algorithm.generations=750
+- resume=true
+- +experiment=icub_reach
