@@ -220,7 +220,7 @@ def budget(rows: list[dict]) -> list[str]:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(prog="python -m farsa.bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="small batches and short trials: under a minute")
+    parser.add_argument("--quick", action="store_true", help="small batches and short trials: a few minutes")
     parser.add_argument("--out", help="write the rows as JSON to this file")
     args = parser.parse_args(argv)
     print(f"{'case':<38}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"

@@ -11,7 +11,7 @@ import pytest
 def test_bench_quick_writes_json_rows(tmp_path):
     out = tmp_path / "bench.json"
     result = subprocess.run([sys.executable, "-m", "farsa.bench", "--quick", "--out", str(out)],
-                            capture_output=True, text=True, timeout=600)
+                            capture_output=True, text=True, timeout=1500)  # a loaded machine takes 10 min
     assert result.returncode == 0, result.stderr[-2000:]
     rows = json.loads(out.read_text())
     cases = {row["case"] for row in rows}
