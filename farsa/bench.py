@@ -143,7 +143,9 @@ def run(quick: bool) -> list[dict]:
             cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
             nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
-            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats=1 if quick else 2)
+            # best of several: a kinematic evaluation takes a fraction of a second, and one is at the mercy of the load
+            repeats = (3 if "kinematic" in case else 1) if quick else 2
+            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats)
             kinematic_only = ("engine.fused=",)  # the raw and loop baselines run MuJoCo physics of the same case
             physics = experiment if "dynamic" in case else compile_experiment(compose(
                 [o for o in cfg_overrides if not o.startswith(kinematic_only)] + ["engine=dynamic"]))

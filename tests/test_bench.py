@@ -38,6 +38,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
         # the kinematic engines against MuJoCo physics on the same case: by far the faster
         assert speed["reach-kinematic", threads] > 3 * speed["reach-dynamic", threads]
         # whole trials in one compiled loop against the step loop, on the same case
-        assert speed["reach-kinematic+early-end", threads] > 1.3 * speed["reach-kinematic+early-end+step-loop", threads]
+        # (1.3-2.6x measured on 4 s trials; a fused loop that fell back to the step loop would be 1x)
+        assert speed["reach-kinematic+early-end", threads] > 1.15 * speed["reach-kinematic+early-end+step-loop", threads]
         assert speed["discrimination-kinematic2d", threads] > 3 * speed["discrimination-dynamic", threads]
 
