@@ -4,6 +4,7 @@ defaults:
   - engine: dynamic
   - network: layered
   - algorithm: steady_state
+  - evaluator: local  # where evaluations run: local (this process) | ray (workers on a Ray cluster)
   - _self_
 
 seed: 1

@@ -89,7 +89,7 @@ def run(cfg: DictConfig) -> int:
 # which genome its end post-evaluates)
 RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine", "test.lesion",
                      "test.clamp", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial",
-                     "selection.parents", "selection.champions")
+                     "selection.parents", "selection.champions", "evaluator")
 
 
 def _flatten(tree, prefix="") -> dict:
@@ -115,7 +115,7 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
     if changed:
         shown = ", ".join(f"{k} ({before.get(k)!r} -> {now.get(k)!r})" for k in changed[:4])
         raise FarsaError(f"cannot resume {run_dir}: the config differs on {shown}; only "
-                         f"{', '.join(RESUMABLE_CHANGES[:1] + RESUMABLE_CHANGES[2:3])} may change")
+                         f"{', '.join(RESUMABLE_CHANGES[:1] + RESUMABLE_CHANGES[2:3] + RESUMABLE_CHANGES[-1:])} may change")
     done, wanted = meta["generation"] + 1, int(cfg.algorithm.generations)
     if done >= wanted and RunRecord(run_dir).post_evaluation is not None:
         raise FarsaError(f"{run_dir} already finished {done} generations; raise algorithm.generations to go on")
@@ -180,6 +180,7 @@ def format_graph(graph: dict) -> str:
     lines.append("  parameters: " + ", ".join(f"{k} {v}" for k, v in graph["network"]["parameters"].items()))
     lines.append(f"free parameters: {graph['num_parameters']}")
     lines.append(f"algorithm {json.dumps(graph['algorithm'])}")
+    lines.append(f"evaluator {json.dumps(graph['evaluator'])}")
     lines.append(f"model     {json.dumps(graph['model'])}")
     return "\n".join(lines)
 

@@ -55,6 +55,9 @@ class Experiment:
         self.num_parameters = self.network.num_parameters * self.team.networks
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
         self.algorithm_cls.validate(self.algorithm_cfg)
+        # where evaluations run; a run logged before evaluators existed ran here
+        evaluator_cls, evaluator_cfg = component_config("evaluator", cfg.get("evaluator") or {"name": "local"}, "evaluator")
+        self.evaluator = evaluator_cls(evaluator_cfg)
         world = self.world
         self.view = WorldView(
             model=self.model, control_dt=world.control_dt, robot_count=self.team.robots, prefixes=world.prefixes,
@@ -114,18 +117,30 @@ class Experiment:
         curriculum: the one the trials were drawn at (default: the task's first).
         simulation: a batch of the right size to run on (default: the population's own).
         Returns the fitness per individual (P,), per trial (P, T), and the task's details (each (P, T)).
+        The evaluator (evaluator=...) runs it, except with a controller, an observer or a
+        simulation given, which watch or drive the steps here.
         """
         params = np.zeros((1, self.num_parameters)) if controller is not None else np.atleast_2d(params)
         if params.shape[1] != self.num_parameters:
             raise FarsaError(f"genomes have {params.shape[1]} parameters; this experiment takes {self.num_parameters}")
+        curriculum = self.task.initial_curriculum() if curriculum is None else curriculum
+        if controller is None and observer is None and simulation is None:
+            self.evaluator.start(self)
+            fitness, per_trial, details, self.steps_run = self.evaluator.evaluate(self, params, trials, curriculum)
+        else:
+            fitness, per_trial, details, self.steps_run = self.evaluate_here(params, trials, curriculum, controller, observer,
+                                                                             simulation)
+        return fitness, per_trial, details
+
+    def evaluate_here(self, params: np.ndarray, trials: dict, curriculum: dict, controller=None, observer=None,
+                      simulation=None) -> tuple[np.ndarray, np.ndarray, dict, int]:
+        """evaluate in this process: (fitness, per trial, details, simulation steps run)."""
         nsim = len(params) * len(next(iter(trials.values())))
         if simulation is None:
             if self.simulation is None or self.simulation.nsim != nsim:
                 self.simulation = self.engine.start(self.model, nsim, self.fields)
             simulation = self.simulation
-        curriculum = self.task.initial_curriculum() if curriculum is None else curriculum
-        fitness, per_trial, details, self.steps_run = self.rollout.run(simulation, params, trials, curriculum, controller, observer)
-        return fitness, per_trial, details
+        return self.rollout.run(simulation, params, trials, curriculum, controller, observer)
 
     def post_evaluate(self, params: np.ndarray, trials: dict | None = None, curriculum: dict | None = None) -> dict:
         """The task's report for one individual over its post-evaluation set."""
@@ -150,6 +165,7 @@ class Experiment:
             "network": self.network.describe(),
             "num_parameters": self.num_parameters,
             "algorithm": self.make_algorithm().describe(),
+            "evaluator": self.evaluator.describe(),
             "model": {"nbody": self.model.nbody, "njnt": self.model.njnt, "nu": self.model.nu, "ngeom": self.model.ngeom},
         }
 

@@ -16,7 +16,8 @@ Order of calls, for one experiment:
 - per evaluation (`farsa.rollout`): `Simulation.reset`, `Task.reset`, `Simulation.forward`,
   each device's `reset`, `Network.load_team`; per control step: sensors `read`, the network
   `step_team`, actuators `write`, `Simulation.step(ids)`, `Task.step`, `Task.still_running`;
-  at the end `Task.score`. Where every part offers a `kernel` (and nothing observes the
+  at the end `Task.score`. The `Evaluator` decides where such evaluations run (this
+  process, or workers that each compile the experiment from its resolved config). Where every part offers a `kernel` (and nothing observes the
   steps), an engine with `Simulation.run_trials` runs all the control steps of each
   simulation in one compiled loop instead, calling the same work per simulation.
 """
@@ -540,6 +541,39 @@ class Algorithm(Component, abc.ABC):
         return {"name": self.name, "generations": self.cfg.generations}
 
 
+# -- evaluator ------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class EvaluatorConfig(ComponentConfig):
+    name: str = "local"
+
+
+class Evaluator(Component, abc.ABC):
+    """Where a batch of evaluations runs: in this process, or spread over workers.
+
+    `evaluate` must return exactly what `Experiment.evaluate_here` returns for the same
+    arguments: every simulation's result depends only on its own genome and trial, so any
+    split of the (individuals x trials) batch, gathered back in order, is bit-identical.
+    """
+
+    Config = EvaluatorConfig
+
+    def start(self, experiment) -> None:
+        """Get ready to evaluate `experiment` (called before evolution installs its signal
+        handlers, and again before any evaluation: it must be idempotent)."""
+
+    @abc.abstractmethod
+    def evaluate(self, experiment, params: np.ndarray, trials: dict, curriculum: dict) -> tuple:
+        """(fitness (P,), per trial (P, T), details (each (P, T)), simulation steps run)."""
+
+    def close(self) -> None:
+        """Release the workers (the end of a run)."""
+
+    def describe(self) -> dict:
+        return {"name": self.name}
+
+
 # the base each registered kind must derive from
 BASES = {"robot": Robot, "sensor": Sensor, "actuator": Actuator, "network": Network, "neuron": Neuron,
-         "algorithm": Algorithm, "task": Task, "engine": Engine}
+         "algorithm": Algorithm, "task": Task, "engine": Engine, "evaluator": Evaluator}

@@ -43,6 +43,7 @@ def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None
     from .experiment import Experiment
 
     cfg = run.config
+    cfg.evaluator = {"name": "local"}  # a test or replay runs here, wherever the run evolved
     if engine:
         cfg.engine = engine_config(engine)
     if clamp:

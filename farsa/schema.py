@@ -20,7 +20,8 @@ from omegaconf import errors as oc_errors
 from . import registry
 from .errors import ConfigKeyError, closest
 
-GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorithm": "algorithm", "engine": "engine"}
+GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorithm": "algorithm", "engine": "engine",
+              "evaluator": "evaluator"}
 
 
 @dataclasses.dataclass
@@ -60,6 +61,7 @@ class FarsaConfig:
     network: Any = None
     algorithm: Any = None
     engine: Any = None
+    evaluator: Any = None
 
 
 ACTIONS = ("evolve", "compile", "test")

@@ -1,0 +1,1 @@
+"""Built-in evaluators: where a batch of evaluations runs (farsa.interfaces.Evaluator)."""

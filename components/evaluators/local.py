@@ -1,0 +1,12 @@
+"""The population's whole batch in this process, on the engine's threads (the default)."""
+
+from __future__ import annotations
+
+from farsa.interfaces import Evaluator
+from farsa.registry import register
+
+
+@register("evaluator", "local")
+class LocalEvaluator(Evaluator):
+    def evaluate(self, experiment, params, trials, curriculum):
+        return experiment.evaluate_here(params, trials, curriculum)
