@@ -188,6 +188,30 @@ def grasp_contact_rate(threads: int) -> dict:
             "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
 
 
+def ray_overhead(quick: bool) -> list[dict]:
+    """evaluator=ray with 2 workers on this machine against the local batch on 2 threads, on
+    the same genomes and trials: what a cluster user pays per generation (startup not counted)."""
+    import importlib.util
+
+    if importlib.util.find_spec("ray") is None:
+        return []
+    rows = []
+    for case, overrides in (("reach-kinematic", ["+robot=icub", "+task=reach", f"task.trials={40 if quick else 400}"]),
+                            ("reach_grasp-dynamic", ["+robot=icub", "+task=reach_grasp"] + (["task.trial_steps=100"] if quick else []))):
+        rates = {}
+        for evaluator in ("local", "ray"):
+            experiment = compile_experiment(compose(overrides + ["engine.threads=2", f"evaluator={evaluator}"]))
+            params = np.random.default_rng(0).uniform(-5, 5, (40, experiment.num_parameters))
+            trials = experiment.training_trials(np.random.default_rng(1))
+            experiment.evaluate(params, trials)  # warm up: Ray's start, the workers' compile and JIT
+            wall = _measure(lambda: experiment.evaluate(params, trials), 2 if quick else 3)
+            rates[evaluator] = 40 * len(next(iter(trials.values()))) * experiment.task.trial_steps * experiment.control_dt / wall
+            experiment.evaluator.close()
+        rows.append({"case": f"{case}+ray-2-workers", "batch": 40 * len(next(iter(trials.values()))), "threads": 2,
+                     "x_real_time": round(rates["ray"], 1), "ratio_vs_local": round(rates["ray"] / rates["local"], 3)})
+    return rows
+
+
 # (what is compared, the case, its baseline, whether to show the steps it ran), each from the same run
 COMPARISONS = [
     ("Grasp trials of random genomes, ended once the ball is lost, against run to the end:",
@@ -234,6 +258,12 @@ def main(argv=None) -> None:
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
               f" ({contact['held']}/40 held)")
+    ray_rows = ray_overhead(args.quick)
+    if ray_rows:
+        print("\nevaluator=ray, 2 workers on this machine, against the local batch on 2 threads (the same genomes and trials):")
+    for row in ray_rows:
+        print(f"  {row['case']:<38} {row['x_real_time']:>10,.0f}x real time, {row['ratio_vs_local']:.2f}x the local rate")
+    rows += ray_rows
     print("\n".join(comparisons(rows) + budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:

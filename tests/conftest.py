@@ -1,3 +1,4 @@
+import importlib.util
 import os
 import pathlib
 import subprocess
@@ -9,6 +10,19 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 # short trials keep end-to-end tests quick; the physics and the rules are the paper's
 QUICK = ["task.trials=12", "task.duration_s=4", "algorithm.generations=2"]
+
+
+
+def _launcher(name: str, plugin: str):
+    """hydra/launcher=name, a plugin of the cluster extra: a slow case, skipped without it."""
+    missing = importlib.util.find_spec(f"hydra_plugins.{plugin}") is None
+    return pytest.param([f"hydra/launcher={name}"], id=name, marks=[
+        pytest.mark.slow, pytest.mark.skipif(missing, reason='needs pip install -e ".[cluster]"')])
+
+
+# sweeps through submitit's local launcher (the one Slurm's shares) and Hydra's Ray launcher (a local Ray)
+SUBMITIT = _launcher("submitit_local", "hydra_submitit_launcher")
+RAY_LAUNCHER = _launcher("ray", "hydra_ray_launcher")
 
 
 def run_farsa(args, cwd, timeout=600, env=None):

@@ -1,5 +1,6 @@
 """`python -m farsa.bench --quick`: valid JSON rows, and the relations the README states between them."""
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -21,6 +22,9 @@ def test_bench_quick_writes_json_rows(tmp_path):
         if row["case"] == "reach_grasp-contact":
             assert row["x_real_time"] > 0 and row["held"] == 40
             continue
+        if row["case"].endswith("+ray-2-workers"):  # where the cluster extra is installed
+            assert row["x_real_time"] > 0 and row["ratio_vs_local"] > 0.3, row
+            continue
         assert {"case", "batch", "threads", "x_real_time", "ratio_vs_raw", "ratio_vs_loop"} <= set(row)
         assert row["x_real_time"] > 0 and row["ratio_vs_raw"] > 0
         if "kinematic" in row["case"]:
@@ -28,6 +32,8 @@ def test_bench_quick_writes_json_rows(tmp_path):
         else:  # the same physics: farsa's sensors, network and actuators add little to it
             # (0.6-1.4 measured; a farsa that doubled the cost of a step would fall below 0.5)
             assert row["ratio_vs_replay"] > 0.5, row
+    if importlib.util.find_spec("ray") is not None:
+        assert {"reach-kinematic+ray-2-workers", "reach_grasp-dynamic+ray-2-workers"} <= cases
     assert "full reaching replication" in result.stdout and "one compiled loop" in result.stdout and "ended once the ball is lost" in result.stdout
     steps_run = {(row["case"], row["threads"]): row.get("steps_run") for row in rows}
     for threads in {row["threads"] for row in rows}:

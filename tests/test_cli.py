@@ -1,7 +1,7 @@
 """The command line: compile, errors, sweeps, post-evaluation."""
 
 import pytest
-from conftest import QUICK, run_farsa
+from conftest import QUICK, RAY_LAUNCHER, SUBMITIT, run_farsa
 
 from farsa.runread import RunRecord
 
@@ -72,10 +72,10 @@ def test_missing_task_says_how_to_add_one(tmp_path):
     assert result.returncode == 2 and "add +task=<name>" in result.stderr
 
 
-@pytest.mark.parametrize("launcher", [[], ["hydra/launcher=joblib"]])
+@pytest.mark.parametrize("launcher", [[], ["hydra/launcher=joblib"], SUBMITIT, RAY_LAUNCHER])
 def test_sweep_of_2_jobs_gives_2_run_dirs_with_valid_logs(tmp_path, launcher):
     result = run_farsa(["-m"] + BASE + QUICK + ["algorithm.generations=1", "task.encoding=steady,unsteady"] + launcher,
-                       cwd=tmp_path)
+                       cwd=tmp_path, env={"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0"})  # the Ray launcher's Ray: on 127.0.0.1
     assert result.returncode == 0, result.stderr[-2000:]
     logs = sorted(tmp_path.glob("outputs/multirun/*/*/*/run.mcap"))
     assert len(logs) == 2

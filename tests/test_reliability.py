@@ -10,7 +10,7 @@ import time
 import mujoco
 import numpy as np
 import pytest
-from conftest import run_farsa
+from conftest import SUBMITIT, run_farsa
 from mcap.reader import make_reader
 
 import farsa
@@ -215,11 +215,13 @@ def test_mujoco_resetting_a_blown_up_simulation_ends_only_its_trial_and_is_count
     assert np.delete(per_trial.ravel(), 5).tolist() == np.delete(clean.ravel(), 5).tolist()
 
 
-def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path):
-    result = run_farsa(["-m"] + RUN[:-1] + ["algorithm.generations=1", "algorithm.mutation_rate=0.05,1.5"], cwd=tmp_path)
+@pytest.mark.parametrize("launcher", [[], SUBMITIT])
+def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path, launcher):
+    result = run_farsa(["-m"] + RUN[:-1] + ["algorithm.generations=1", "algorithm.mutation_rate=0.05,1.5"] + launcher,
+                       cwd=tmp_path)
     assert result.returncode == 1
     assert "1 sweep job(s) failed" in result.stderr and "algorithm.mutation_rate must be a probability" in result.stderr
-    jobs = sorted(p for p in tmp_path.glob("outputs/multirun/*/*/*") if p.is_dir())
+    jobs = sorted(p for p in tmp_path.glob("outputs/multirun/*/*/*") if p.is_dir() and p.name.isdigit())  # not .submitit
     assert (jobs[0] / "run.mcap").is_file() and (jobs[1] / "FAILED").is_file()
     assert "mutation_rate" in (jobs[1] / "farsa.log").read_text()
 
