@@ -18,7 +18,7 @@ from farsa import checkpoint, config, interfaces, registry
 from farsa.errors import FarsaError
 from farsa.schema import component_config
 
-GROUP_KINDS = ("robot", "task", "network", "algorithm", "engine")
+GROUP_KINDS = ("robot", "task", "network", "algorithm", "engine", "evaluator")
 
 
 def components(*kinds):
