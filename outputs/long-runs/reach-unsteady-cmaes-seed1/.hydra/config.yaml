@@ -153,7 +153,7 @@ network:
   clamp: null
 algorithm:
   name: cmaes
-  generations: 500
+  generations: 750
   weight_range: 5.0
   population: 40
   sigma0: 1.0

@@ -115,16 +115,16 @@ hydra:
     - hydra.run.dir=/var/tmp/farsa-runs/reach/unsteady-cmaes-s1
     - hydra.mode=RUN
     task:
+    - +experiment=icub_reach
     - seed=1
     - engine.threads=1
     - algorithm=cmaes
-    - algorithm.generations=500
+    - algorithm.generations=750
     - resume=true
-    - +experiment=icub_reach
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach,algorithm.generations=500,algorithm=cmaes,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach,algorithm.generations=750,algorithm=cmaes,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

@@ -1,6 +1,6 @@
+- +experiment=icub_reach
 - seed=1
 - engine.threads=1
 - algorithm=cmaes
-- algorithm.generations=500
+- algorithm.generations=750
 - resume=true
-- +experiment=icub_reach

@@ -115,11 +115,11 @@ hydra:
     - hydra.run.dir=/var/tmp/farsa-runs/grasp/farsa-ga-s1
     - hydra.mode=RUN
     task:
+    - +experiment=icub_reach_grasp
     - seed=1
     - engine.threads=1
     - algorithm.generations=200
     - resume=true
-    - +experiment=icub_reach_grasp
   job:
     name: farsa
     chdir: false
@@ -137,7 +137,7 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /var/tmp/farsa-runs/code-68c28e8
+    cwd: /var/tmp/farsa-runs/code-e9103f8
     config_sources:
     - path: hydra.conf
       schema: pkg
