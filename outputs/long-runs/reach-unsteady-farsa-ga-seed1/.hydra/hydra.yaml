@@ -115,11 +115,11 @@ hydra:
     - hydra.run.dir=/var/tmp/farsa-runs/reach/unsteady-farsa-ga-s1
     - hydra.mode=RUN
     task:
+    - +experiment=icub_reach
     - seed=1
     - engine.threads=1
     - algorithm.generations=750
     - resume=true
-    - +experiment=icub_reach
   job:
     name: farsa
     chdir: false
