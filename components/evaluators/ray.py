@@ -102,16 +102,15 @@ class RayEvaluator(Evaluator):
         require(cfg.cpus_per_worker >= 1, "evaluator.cpus_per_worker", "at least 1", cfg.cpus_per_worker)
         require(cfg.restarts >= 0, "evaluator.restarts", "0 or more", cfg.restarts)
         require(cfg.retries >= 0, "evaluator.retries", "0 or more", cfg.retries)
-        self.actors, self.pids, self.started_ray, self.config_yaml = [], [], False, None
+        self.actors, self.pids, self.started_ray = [], [], False
         self.failures = 0  # worker deaths survived, over the evaluator's life
 
     def start(self, experiment) -> None:
+        """Start the workers for `experiment` (the one this evaluator belongs to), once."""
         from farsa.config import resolved_yaml
 
-        config_yaml = resolved_yaml(experiment.cfg)
-        if self.actors and config_yaml == self.config_yaml:
+        if self.actors:
             return
-        self.close()
         ray = _ray(own=self.cfg.address is None)
         if not ray.is_initialized():
             try:
@@ -123,7 +122,7 @@ class RayEvaluator(Evaluator):
                                  "start one with `ray start --head`, or give evaluator.address=null for a local one") from None
             self.started_ray = True
         remote = ray.remote(num_cpus=self.cfg.cpus_per_worker, max_restarts=self.cfg.restarts)(_Worker)
-        self.config_yaml = config_yaml
+        config_yaml = resolved_yaml(experiment.cfg)
         self.actors = [remote.remote(config_yaml, self.cfg.cpus_per_worker) for _ in range(self.cfg.workers)]
         try:  # each compiles the experiment now, so that a broken worker shows before the first generation
             self.pids = ray.get([actor.pid.remote() for actor in self.actors])
@@ -133,9 +132,8 @@ class RayEvaluator(Evaluator):
         log.info("evaluator=ray: %d workers (pids %s) on %s", len(self.pids), ", ".join(map(str, self.pids)),
                  "a local Ray" if self.cfg.address is None else self.cfg.address)
 
-    def evaluate(self, experiment, params, trials, curriculum):
+    def evaluate(self, experiment, params, trials, curriculum):  # Experiment.evaluate has called start
         ray = _ray()
-        self.start(experiment)
         axis, slices = split(len(params), len(next(iter(trials.values()))), len(self.actors))
 
         def submit(index: int, worker: int):
