@@ -118,10 +118,12 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
                   "curriculum": curriculum}
         if post_evaluate:
             found = selection.candidates(cfg, algorithm, state, best_records)
-            log.info("re-testing %d candidates on one fixed set of trials", len(found))
-            chosen, record = selection.select(experiment, found, curriculum)
+            final = experiment.exact()
+            log.info("re-testing %d candidates on one fixed set of trials%s", len(found), "" if final is experiment else
+                     f" on engine={final.engine.name} (engine={experiment.engine.name} is not bitwise deterministic)")
+            chosen, record = selection.select(final, found, curriculum)
             log.info("selected %s (fitness %.4g there)", record["winner_source"], record["candidates"][record["winner"]]["fitness"])
-            report = experiment.post_evaluate(chosen, curriculum=curriculum)
+            report = final.post_evaluate(chosen, curriculum=curriculum)
             result |= {"post_evaluation": report, "selection": record, "selected_params": chosen}
             log.info("post-evaluation: %s", summary(report))
             if runlog:

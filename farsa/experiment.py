@@ -150,6 +150,25 @@ class Experiment:
         report = self.task.report({k: v[0] for k, v in details.items()})
         return {"fitness": float(fitness[0]), "wall_s": round(time.perf_counter() - started, 3)} | report
 
+    def exact(self) -> "Experiment":
+        """This experiment, or, where its engine is not bitwise deterministic, the same one on
+        the engine it names (Engine.exact_engine), for the results a run logs as final."""
+        if self.engine.exact_engine is None:
+            return self
+        if getattr(self, "_exact", None) is None:
+            from omegaconf import OmegaConf
+
+            from .rerun import engine_config
+
+            cfg = OmegaConf.create(OmegaConf.to_container(self.cfg, resolve=True))
+            exact = engine_config(self.engine.exact_engine)
+            for key in exact:  # the options the engines share (timestep, substeps, integrator, ...) carry over
+                if key != "name" and key in cfg.engine:
+                    exact[key] = cfg.engine[key]
+            cfg.engine, cfg.evaluator = exact, {"name": "local"}
+            self._exact = Experiment(cfg)
+        return self._exact
+
     def make_algorithm(self):
         return self.algorithm_cls(self.algorithm_cfg, self.num_parameters)
 

@@ -292,6 +292,9 @@ class Engine(Component, abc.ABC):
     and makes batches."""
 
     substeps: int = 1  # engine steps per control step (set by configure)
+    # an engine that is not bitwise deterministic names the one a run's final candidates are
+    # re-tested and post-evaluated on, so that the logged result is exact; None: itself
+    exact_engine: ClassVar[str | None] = None
 
     @abc.abstractmethod
     def configure(self, arena, control_dt: float) -> None:

@@ -47,6 +47,7 @@ class WarpEngineConfig(DynamicEngineConfig):
 @register("engine", "warp")
 class WarpEngine(DynamicEngine):
     Config = WarpEngineConfig
+    exact_engine = "dynamic"  # float32 on a GPU, not bitwise deterministic: the final results come from MuJoCo C
 
     def device(self) -> str:
         wp, _ = _warp()

@@ -1,0 +1,67 @@
+"""engine=warp (MuJoCo Warp): clear errors everywhere, and on warp's CPU device the physics of engine=dynamic."""
+
+import importlib.util
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+from test_reach_grasp import placements, scripted_grasp
+
+import farsa
+from farsa.errors import FarsaError
+
+needs_warp = pytest.mark.skipif(importlib.util.find_spec("mujoco_warp") is None, reason='needs pip install -e ".[gpu]"')
+GRASP = ["+robot=icub", "+task=reach_grasp"]
+ON_CPU = ["engine=warp", "engine.device=cpu"]
+
+
+def test_warp_missing_gives_one_line(monkeypatch):
+    monkeypatch.setitem(sys.modules, "mujoco_warp", None)
+    with pytest.raises(FarsaError, match=r'engine=warp needs MuJoCo Warp: pip install -e "\.\[gpu\]"'):
+        farsa.compile(farsa.compose(GRASP + ["engine=warp"]))
+
+
+@needs_warp
+def test_no_gpu_gives_one_line_naming_the_way_out():
+    import warp
+
+    if warp.is_cuda_available():
+        pytest.skip("this machine has a CUDA GPU")
+    with pytest.raises(FarsaError, match="no CUDA GPU here; use engine=dynamic .*engine.device=cpu"):
+        farsa.compile(farsa.compose(GRASP + ["engine=warp"]))
+
+
+@needs_warp
+def test_a_feature_mujoco_warp_lacks_is_refused_by_name():
+    experiment = farsa.compile(farsa.compose(GRASP + ["engine=dynamic"]))
+    model = experiment.model
+    model.opt.solver = mujoco.mjtSolver.mjSOL_PGS
+    warp_engine = farsa.compile(farsa.compose(GRASP + ON_CPU)).engine
+    with pytest.raises(FarsaError, match="MuJoCo Warp cannot run this world: mjSOL_PGS is unsupported. Use engine=dynamic"):
+        warp_engine.check(model)
+
+
+@pytest.mark.slow
+@needs_warp
+def test_scripted_grasp_on_mujoco_warp_holds_as_on_mujoco():
+    results = {}
+    for engine in (["engine=dynamic"], ON_CPU):
+        experiment = farsa.compile(farsa.compose(GRASP + engine))
+        _, per_trial, details = scripted_grasp(experiment, placements(experiment.task)[:5])
+        results[engine[0]] = per_trial[0], details
+    (reference, exact), (fitness, details) = results["engine=dynamic"], results["engine=warp"]
+    assert details["success"][0].all() and (details["o_z"][0] > 0.05).all()
+    np.testing.assert_allclose(fitness, reference, atol=1e-4)  # float32 physics (2.7e-6 measured)
+
+
+@pytest.mark.slow
+@needs_warp
+def test_a_warp_run_logs_its_post_evaluation_from_mujoco(tmp_path):
+    overrides = GRASP + ON_CPU + ["algorithm.generations=1", "task.trial_steps=20", "task.post_evaluation_trials=4",
+                                  "selection.parents=false"]
+    experiment = farsa.compile(farsa.compose(overrides))
+    result = experiment.evolve(post_evaluate=True)
+    assert experiment.exact().engine.name == "dynamic"
+    again = experiment.exact().post_evaluate(result["selected_params"])
+    assert again | {"wall_s": 0} == result["post_evaluation"] | {"wall_s": 0}
