@@ -212,6 +212,31 @@ def ray_overhead(quick: bool) -> list[dict]:
     return rows
 
 
+def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = None) -> list[dict]:
+    """engine=warp against engine=dynamic (every core) on the same grasp genomes and trials, as
+    a ratio; skipped (empty) without MuJoCo Warp or, unless `device` names one, a CUDA GPU."""
+    import importlib.util
+
+    if importlib.util.find_spec("mujoco_warp") is None:
+        return []
+    import warp
+
+    if device is None and not warp.is_cuda_available():
+        return []
+    steps, individuals = trial_steps or (100 if quick else 300), 40 if quick else 400  # 400: a population a GPU can fill
+    overrides = ["+robot=icub", "+task=reach_grasp", f"task.trial_steps={steps}"]
+    rates = {}
+    for engine in (["engine=dynamic", f"engine.threads={os.cpu_count() or 1}"], ["engine=warp"] + ([f"engine.device={device}"] if device else [])):
+        experiment = compile_experiment(compose(overrides + engine))
+        params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
+        trials = experiment.training_trials(np.random.default_rng(1))
+        experiment.evaluate(params, trials)  # warm up: kernels compile, the CUDA graph is captured
+        wall = _measure(lambda: experiment.evaluate(params, trials), 1 if quick else 2)
+        rates[engine[0]] = individuals * len(next(iter(trials.values()))) * steps * experiment.control_dt / wall
+    return [{"case": "reach_grasp-dynamic+warp", "batch": individuals * len(next(iter(trials.values()))), "device": device or "cuda:0",
+             "x_real_time": round(rates["engine=warp"], 1), "ratio_vs_dynamic": round(rates["engine=warp"] / rates["engine=dynamic"], 3)}]
+
+
 # (what is compared, the case, its baseline, whether to show the steps it ran), each from the same run
 COMPARISONS = [
     ("Grasp trials of random genomes, ended once the ball is lost, against run to the end:",
@@ -264,6 +289,13 @@ def main(argv=None) -> None:
     for row in ray_rows:
         print(f"  {row['case']:<38} {row['x_real_time']:>10,.0f}x real time, {row['ratio_vs_local']:.2f}x the local rate")
     rows += ray_rows
+    warp_rows = warp_rate(args.quick)
+    print("\nengine=warp on the first CUDA GPU, against engine=dynamic on every core (the same genomes and trials):")
+    for row in warp_rows:
+        print(f"  {row['case']:<38} batch {row['batch']}: {row['x_real_time']:>10,.0f}x real time, {row['ratio_vs_dynamic']:.2f}x dynamic's rate")
+    if not warp_rows:
+        print('  skipped: needs a CUDA GPU and pip install -e ".[gpu]"')
+    rows += warp_rows
     print("\n".join(comparisons(rows) + budget(rows)))
     if args.out:
         with open(args.out, "w") as stream:

@@ -8,6 +8,7 @@ import dataclasses
 import functools
 import importlib.resources
 import inspect
+import re
 
 import numpy as np
 import pytest
@@ -75,7 +76,8 @@ def test_every_group_component_has_its_yaml(kind, name):
     assert OmegaConf.create(yaml.read_text()).name == name
 
 
-USED = components("robot", "task", "sensor", "actuator", "network", "engine")
+# engine=warp runs any dynamic preset on a GPU (one override); a preset of its own could not run without one
+USED = [used for used in components("robot", "task", "sensor", "actuator", "network", "engine") if used != ("engine", "warp")]
 
 
 @pytest.mark.parametrize("kind, name", USED, ids=ids(USED))
@@ -151,13 +153,17 @@ ENGINES = components("engine")
 
 @pytest.mark.parametrize("kind, name", ENGINES, ids=ids(ENGINES))
 def test_every_engine_steps_only_the_simulations_it_is_told(kind, name):
+    here = []
+    if name == "warp":
+        warp = pytest.importorskip("warp", reason='engine=warp needs pip install -e ".[gpu]"')
+        here = [] if warp.is_cuda_available() else ["engine.device=cpu"]  # MuJoCo Warp's CPU device, without a GPU
     accepted = []
     for preset in PRESETS:
         try:
-            accepted.append(compiled(preset, f"engine={name}"))
+            accepted.append(compiled(preset, f"engine={name}", *here))
         except FarsaError as err:
             # refused in one line that names the engine and the one to use
-            assert str(err).startswith(f"engine={name} ") and "engine=dynamic" in str(err) and "\n" not in str(err)
+            assert re.match(f"engine={name}[ :]", str(err)) and "engine=dynamic" in str(err) and "\n" not in str(err)
     assert accepted, f"engine {name} runs none of the shipped presets"
     for experiment in accepted:
         sim = experiment.engine.start(experiment.model, 3, experiment.fields)

@@ -65,3 +65,43 @@ def test_a_warp_run_logs_its_post_evaluation_from_mujoco(tmp_path):
     assert experiment.exact().engine.name == "dynamic"
     again = experiment.exact().post_evaluate(result["selected_params"])
     assert again | {"wall_s": 0} == result["post_evaluation"] | {"wall_s": 0}
+
+
+@needs_warp
+def test_deterministic_is_handed_to_mujoco_warp():
+    import mujoco_warp
+
+    for flag, expected in (("true", int(mujoco_warp.DeterminismType.ALL)), ("false", 0)):
+        experiment = farsa.compile(farsa.compose(GRASP + ON_CPU + [f"engine.deterministic={flag}"]))
+        simulation = experiment.engine.start(experiment.model, 2)
+        assert int(simulation.m.opt.deterministic) == expected
+
+
+@pytest.mark.slow
+@needs_warp
+def test_the_bench_row_compares_warp_with_dynamic_on_the_same_batch():
+    from farsa.bench import warp_rate
+
+    (row,) = warp_rate(quick=True, device="cpu", trial_steps=5)
+    assert row["case"] == "reach_grasp-dynamic+warp" and row["batch"] == 160 and row["ratio_vs_dynamic"] > 0
+
+
+@pytest.mark.slow
+@needs_warp
+def test_a_buffer_overflow_stops_with_one_line_naming_the_key():
+    experiment = farsa.compile(farsa.compose(GRASP + ON_CPU + ["engine.njmax=2"]))
+    simulation = experiment.engine.start(experiment.model, 2, experiment.fields)
+    simulation.reset(experiment.qpos0)
+    simulation.forward()
+    with pytest.raises(FarsaError, match=r"engine=warp: 2 world\(s\) overflowed MuJoCo Warp's NEFC buffer; raise engine.njmax \(now 2\)"):
+        for _ in range(20):  # the ball settles on the table: contact rows
+            simulation.step()
+
+
+def test_buffers_have_room_for_what_random_genomes_meet():
+    from components.engines.warp import WarpEngineConfig, buffers
+
+    model = farsa.compile(farsa.compose(GRASP)).model
+    nconmax, njmax = buffers(model, WarpEngineConfig())
+    assert nconmax >= 2 * 27 and njmax >= 2 * 116  # twice what MuJoCo C met under random motors (600 steps)
+    assert buffers(model, WarpEngineConfig(nconmax=10, njmax=20)) == (10, 20)

@@ -5,11 +5,10 @@ nsim worlds, stepped `substeps` times per control step (captured as one CUDA gra
 GPU). The components read and write host arrays as with engine=dynamic; each control step
 uploads qpos, qvel, ctrl and mocap_pos and downloads the state the components read.
 Simulations not told to step are stepped with the rest and then put back (`set_state` on
-their worlds). The physics is float32 and not bitwise deterministic: a GPU run's final
+their worlds). The physics is float32, so it is not MuJoCo C's to the bit: a run's final
 candidates are re-tested and post-evaluated on engine=dynamic (README: Scaling out).
-
-WIP (branch warp-engine): correct on warp's CPU device against engine=dynamic; not yet
-timed on a GPU, not yet in the config group.
+`deterministic` turns on MuJoCo Warp's DeterminismType.ALL (sorted contacts, canonical
+constraint rows, order-invariant atomics), so that one GPU repeats its own results.
 """
 
 from __future__ import annotations
@@ -29,8 +28,10 @@ from .dynamic import DynamicEngine, DynamicEngineConfig
 
 def _warp():
     try:
-        import mujoco_warp
         import warp
+
+        warp.config.log_level = warp.LOG_WARNING  # no banner on stdout at init: farsa's log says what runs where
+        import mujoco_warp
     except ImportError:
         raise FarsaError('engine=warp needs MuJoCo Warp: pip install -e ".[gpu]"') from None
     return warp, mujoco_warp
@@ -40,14 +41,15 @@ def _warp():
 class WarpEngineConfig(DynamicEngineConfig):
     name: str = "warp"
     device: Optional[str] = None  # null: the first CUDA GPU; "cpu": warp's CPU backend (slow; for checks)
-    nconmax: Optional[int] = None  # contacts per world (null: MuJoCo Warp's default)
-    njmax: Optional[int] = None  # constraint rows per world (null: MuJoCo Warp's default)
+    nconmax: Optional[int] = None  # contacts per world (null: two per geom, at least 48)
+    njmax: Optional[int] = None  # constraint rows per world (null: room for nconmax contacts and every joint limit)
+    deterministic: bool = True  # MuJoCo Warp's DeterminismType.ALL: the same seed repeats on one GPU
 
 
 @register("engine", "warp")
 class WarpEngine(DynamicEngine):
     Config = WarpEngineConfig
-    exact_engine = "dynamic"  # float32 on a GPU, not bitwise deterministic: the final results come from MuJoCo C
+    exact_engine = "dynamic"  # float32, not MuJoCo C to the bit: the final results come from MuJoCo C
 
     def device(self) -> str:
         wp, _ = _warp()
@@ -69,10 +71,24 @@ class WarpEngine(DynamicEngine):
                 raise FarsaError(f"engine=warp: MuJoCo Warp's Data has no field '{name}'; use engine=dynamic")
 
     def start(self, model, nsim: int, fields=()) -> "WarpSimulation":
-        return WarpSimulation(model, nsim, self.substeps, fields, self.device(), self.cfg.nconmax, self.cfg.njmax)
+        return WarpSimulation(model, nsim, self.substeps, fields, self.device(), self.cfg)
 
     def describe(self) -> dict:
         return super().describe() | {"name": self.name, "device": self.cfg.device or "cuda:0"}
+
+
+def buffers(model, cfg: WarpEngineConfig) -> tuple[int, int]:
+    """Contacts and constraint rows per world. MuJoCo Warp's own defaults (48 and 64 here) are
+    too small for random genomes: the grasp reaches 27 contacts and 116 rows in MuJoCo C."""
+    nconmax = cfg.nconmax or max(48, 2 * model.ngeom)
+    rows = max(1, 2 * (int(model.geom_condim.max(initial=1)) - 1))  # a pyramidal contact's rows (an elliptic one has fewer)
+    return nconmax, cfg.njmax or nconmax * rows + 2 * model.njnt + 6 * model.neq
+
+
+# buffer overflows (the physics goes on without what did not fit): each named with the key that makes room
+OVERFLOWS = {"NEFC": "engine.njmax", "NJMAX_NNZ": "engine.njmax", "BROADPHASE": "engine.nconmax",
+             "NARROWPHASE": "engine.nconmax", "CCD": None, "HFIELD": None, "NVMAX": None, "EPA_HORIZON": None,
+             "CONTACT_MATCH": None, "TACTILE": None}
 
 
 class WarpSimulation(Simulation):
@@ -80,12 +96,15 @@ class WarpSimulation(Simulation):
 
     STANDARD = ("qpos", "qvel", "ctrl", "mocap_pos", "site_xpos", "time")
 
-    def __init__(self, model, nsim: int, substeps: int, fields, device: str, nconmax, njmax):
+    def __init__(self, model, nsim: int, substeps: int, fields, device: str, cfg: WarpEngineConfig):
         self.wp, self.mjw = _warp()
         self.model, self.nsim, self.substeps, self.threads, self.device = model, nsim, substeps, 1, device
         with self.wp.ScopedDevice(device):
             self.m = self.mjw.put_model(model)
-            self.d = self.mjw.make_data(model, nworld=nsim, nconmax=nconmax, njmax=njmax)
+            self.m.opt.deterministic = int(self.mjw.DeterminismType.ALL) if cfg.deterministic else 0
+            self.m.opt.warn_overflow = 0  # farsa reads d.overflow and stops with one line instead
+            self.nconmax, self.njmax = buffers(model, cfg)
+            self.d = self.mjw.make_data(model, nworld=nsim, nconmax=self.nconmax, njmax=self.njmax)
             self.signature = int(self.mjw.State.FULLPHYSICS)
             self.saved = self.wp.zeros((nsim, mujoco.mj_stateSize(model, self.signature)), dtype=float)
         self.host = {name: self._download(name) for name in (*self.STANDARD, *fields)}
@@ -97,9 +116,18 @@ class WarpSimulation(Simulation):
     def _download(self, name: str) -> np.ndarray:
         return getattr(self.d, name).numpy().astype(np.float64)
 
-    def _refresh(self) -> None:
+    def _refresh(self, stepped=None) -> None:
+        """Download what the device computed. The state (qpos, qvel, time) only of the worlds
+        that stepped (None: all), so the others keep their float64 host values to the bit;
+        ctrl and mocap_pos never: the components write them and the device only reads them."""
         for name, array in self.host.items():
-            array[...] = getattr(self.d, name).numpy()
+            if name in ("ctrl", "mocap_pos") and stepped is not None:
+                continue
+            device = getattr(self.d, name).numpy()
+            if name in ("qpos", "qvel", "time") and stepped is not None:
+                array[stepped] = device[stepped]
+            else:
+                array[...] = device
 
     def _upload(self) -> None:
         for name in ("qpos", "qvel", "ctrl", "mocap_pos"):
@@ -123,7 +151,7 @@ class WarpSimulation(Simulation):
         with self.wp.ScopedDevice(self.device):
             self._upload()
             self.mjw.kinematics(self.m, self.d)
-        self._refresh()
+        self._refresh(stepped=np.zeros(self.nsim, dtype=bool))
 
     def _substeps(self) -> None:
         for _ in range(self.substeps):
@@ -138,6 +166,7 @@ class WarpSimulation(Simulation):
             self._upload()
             if keep.any():
                 self.mjw.get_state(self.m, self.d, self.saved, self.signature)
+                overflow = self.d.overflow.numpy()
             if self.wp.get_device().is_cuda:
                 if self.graph is None:
                     with self.wp.ScopedCapture() as capture:
@@ -147,8 +176,21 @@ class WarpSimulation(Simulation):
             else:
                 self._substeps()
             if keep.any():
-                self.mjw.set_state(self.m, self.d, self.saved, self.signature, self.wp.array(keep.astype(np.int32)))
+                self.mjw.set_state(self.m, self.d, self.saved, self.signature, self.wp.array(keep, dtype=self.wp.bool))
                 self.mjw.kinematics(self.m, self.d)
-        self._refresh()
+                self.d.overflow.assign(np.where(keep, overflow, self.d.overflow.numpy()))
+        self._refresh(stepped=~keep)
+        self._check_overflow(~keep)
         bad = ~keep & ~np.isfinite(self.qpos).all(axis=1)
         self.failed |= bad
+
+    def _check_overflow(self, stepped: np.ndarray) -> None:
+        flags = self.d.overflow.numpy()
+        kind = self.mjw.OverflowType
+        self.failed |= stepped & (flags & int(kind.BADQACC) != 0)  # unstable, as a non-finite state in engine=dynamic
+        for name, key in OVERFLOWS.items():
+            hit = stepped & (flags & int(kind[name]) != 0)
+            if hit.any():
+                size = {"engine.njmax": self.njmax, "engine.nconmax": self.nconmax}.get(key)
+                fix = f"raise {key} (now {size})" if key else "use engine=dynamic"
+                raise FarsaError(f"engine=warp: {hit.sum()} world(s) overflowed MuJoCo Warp's {name} buffer; {fix}")
