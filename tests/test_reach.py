@@ -19,6 +19,19 @@ def test_2304_reachable_targets_and_only_6_driven_joints(reach_experiment):
     assert len(np.unique(reach_experiment.task.reachable_targets.round(4), axis=0)) == 2304
 
 
+def test_the_joints_move_within_the_robots_own_limits_which_hold_table_1(reach_experiment):
+    model, task = reach_experiment.model, reach_experiment.task
+    names = {model.joint(i).name.rsplit("/", 1)[-1]: model.joint(i).name for i in range(model.njnt)}
+    for joint, (low, high) in task.cfg.joint_ranges.items():
+        name = names[joint]
+        np.testing.assert_allclose(np.degrees(model.joint(name).range), [low, high], atol=0.01,
+                                   err_msg=f"{joint}: the preset's range is not the URDF's")
+        angles = task.cfg.grid[joint]
+        assert low < min(angles) and max(angles) < high, f"{joint}: Table 1's angles must lie inside the limits"
+    actuator = reach_experiment.actuators[0]
+    np.testing.assert_allclose(np.degrees([actuator.low, actuator.high]).T, [task.cfg.joint_ranges[j] for j in actuator.cfg.joints])
+
+
 def _grid_commands(experiment, indices):
     """Steady-encoding motor outputs that command the grid postures of these targets."""
     postures = experiment.task.grid_postures()

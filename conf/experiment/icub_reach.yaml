@@ -18,14 +18,16 @@ task:
     l_elbow: [33.2, 51.4, 69.6, 87.8]
 
   # Choices the paper leaves open, all documented in README.md:
-  # joints are clamped to the Table 1 extremes, and every trial starts at the grid's centre
+  # the joints move within the robot's own limits (iCubGenova01's URDF, in degrees), which hold
+  # Table 1's angles with room to spare; clamping at Table 1's extremes instead left the targets
+  # on the grid's faces hard to reach. Every trial starts at the grid's centre.
   joint_ranges:
-    torso_yaw: [-25.0, 25.0]
-    torso_pitch: [-2.5, 12.5]
-    l_shoulder_roll: [32.16, 128.64]
-    l_shoulder_yaw: [-13.6, 56.6]
-    l_shoulder_pitch: [-74.4, -11.1]
-    l_elbow: [33.2, 87.8]
+    torso_yaw: [-50.0, 50.0]
+    torso_pitch: [-20.0, 70.0]
+    l_shoulder_roll: [0.0, 160.8]
+    l_shoulder_yaw: [-37.0, 80.0]
+    l_shoulder_pitch: [-95.5, 10.0]
+    l_elbow: [15.0, 106.0]
   posture:
     torso_yaw: 0.0
     torso_pitch: 5.0
