@@ -212,7 +212,8 @@ def ray_overhead(quick: bool) -> list[dict]:
     return rows
 
 
-def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = None) -> list[dict]:
+def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = None,
+              individuals: int | None = None) -> list[dict]:
     """engine=warp against engine=dynamic (every core) on the same grasp genomes and trials, as
     a ratio; skipped (empty) without MuJoCo Warp or, unless `device` names one, a CUDA GPU."""
     import importlib.util
@@ -223,7 +224,8 @@ def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = 
 
     if device is None and not warp.is_cuda_available():
         return []
-    steps, individuals = trial_steps or (100 if quick else 300), 40 if quick else 400  # 400: a population a GPU can fill
+    steps = trial_steps or (100 if quick else 300)
+    individuals = individuals or (40 if quick else 400)  # 400: a population a GPU can fill
     overrides = ["+robot=icub", "+task=reach_grasp", f"task.trial_steps={steps}"]
     rates = {}
     for engine in (["engine=dynamic", f"engine.threads={os.cpu_count() or 1}"], ["engine=warp"] + ([f"engine.device={device}"] if device else [])):

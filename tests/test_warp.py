@@ -1,6 +1,7 @@
 """engine=warp (MuJoCo Warp): clear errors everywhere, and on warp's CPU device the physics of engine=dynamic."""
 
 import importlib.util
+import json
 import sys
 
 import mujoco
@@ -105,3 +106,15 @@ def test_buffers_have_room_for_what_random_genomes_meet():
     nconmax, njmax = buffers(model, WarpEngineConfig())
     assert nconmax >= 2 * 27 and njmax >= 2 * 116  # twice what MuJoCo C met under random motors (600 steps)
     assert buffers(model, WarpEngineConfig(nconmax=10, njmax=20)) == (10, 20)
+
+
+@pytest.mark.slow
+@needs_warp
+def test_the_gpu_check_script_runs_on_the_cpu_device():
+    import subprocess
+
+    result = subprocess.run([sys.executable, "tests/gpu_check.py", "--device", "cpu", "--quick"], capture_output=True, text=True)
+    rows = [json.loads(line) for line in result.stdout.splitlines() if line.startswith("{")]
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert [row["check"] for row in rows] == ["scripted grasp", "reach post-evaluation", "bench"]
+    assert rows[0]["held_warp"] == rows[0]["placements"] == 2 and rows[1]["max_distance_difference_m"] < 0.005
