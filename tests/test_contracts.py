@@ -148,10 +148,11 @@ def test_every_robot_builds_a_fresh_tree_that_mujoco_compiles(kind, name):
 
 
 # -- engines --------------------------------------------------------------------------
-ENGINES = components("engine")
+# engine=warp compiles MuJoCo Warp's kernels for every preset's world (minutes on a CPU): a slow case
+ENGINES = [pytest.param(kind, name, marks=pytest.mark.slow) if name == "warp" else (kind, name) for kind, name in components("engine")]
 
 
-@pytest.mark.parametrize("kind, name", ENGINES, ids=ids(ENGINES))
+@pytest.mark.parametrize("kind, name", ENGINES, ids=ids(components("engine")))
 def test_every_engine_steps_only_the_simulations_it_is_told(kind, name):
     here = []
     if name == "warp":
