@@ -101,6 +101,21 @@ def _flatten(tree, prefix="") -> dict:
     return {prefix[:-1]: tree}
 
 
+def _with_new_defaults(config: dict) -> dict:
+    """A run's saved config with the keys its components gained since, at their defaults: an
+    option added later (algorithm.diagonal) does not stop an older run from resuming."""
+    filled = dict(config)
+    for group, kind in schema.GROUP_KINDS.items():
+        entry = config.get(group)
+        if isinstance(entry, dict) and "name" in entry:
+            try:
+                _, merged = schema.component_config(kind, entry, group)
+            except FarsaError:  # a component or key since removed: compared as it was
+                continue
+            filled[group] = OmegaConf.to_container(merged)
+    return filled
+
+
 def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
     """Refuse a resume whose config would change the results, or of a run that is done."""
     from .checkpoint import load
@@ -108,7 +123,7 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
     from .runread import RunRecord
 
     meta = load(run_dir)
-    before = _flatten(OmegaConf.to_container(OmegaConf.create(meta["config"])))
+    before = _flatten(_with_new_defaults(OmegaConf.to_container(OmegaConf.create(meta["config"]))))
     now = _flatten(OmegaConf.to_container(OmegaConf.create(resolved_yaml(cfg))))
     changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k)
                      and not any(k == free or k.startswith(free + ".") for free in RESUMABLE_CHANGES))

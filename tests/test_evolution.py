@@ -63,7 +63,7 @@ def test_offspring_that_beat_parents_replace_the_worst_parents():
     assert told["best_fitness"] == 10 and "offspring" not in told
 
 
-@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes"])
+@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes", "generational", "xnes", "openai_es"])
 def test_same_seed_same_fitness(algorithm):
     overrides = QUICK + [f"algorithm={algorithm}", "algorithm.generations=2", "seed=7"]
     first = farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)
@@ -105,8 +105,10 @@ def test_thread_count_does_not_change_results(engine):
     assert np.ptp(state_1, axis=0).max() > 0.05
 
 
-@pytest.mark.parametrize("algorithm,generations", [("steady_state", 60), ("cmaes", 30)])
-def test_short_evolution_raises_best_fitness(algorithm, generations):
+# post-evaluation gain (on all 2304 targets), and the generation mean's gain on the training targets
+@pytest.mark.parametrize("algorithm,generations,gain,mean_gain", [("steady_state", 60, 1.3, 2), ("cmaes", 30, 1.3, 2),
+                                                                   ("generational", 20, 1.1, 2)])
+def test_short_evolution_raises_best_fitness(algorithm, generations, gain, mean_gain):
     # FARSA's GA flips 50 % of the bits at first, 20 % at generation 30: a random search until then
     overrides = ["+robot=icub", "+task=reach", "task.trials=20", "task.duration_s=5", f"algorithm={algorithm}"]
     first = farsa.compile(farsa.compose(overrides + ["algorithm.generations=1"]))
@@ -117,6 +119,102 @@ def test_short_evolution_raises_best_fitness(algorithm, generations):
     # the best individual after the last generation against the first generation's, on all 2304 targets
     before = experiment.post_evaluate(start["best_params"])["fitness"]
     after = experiment.post_evaluate(result["best_params"])["fitness"]
-    assert after > 1.3 * before
+    assert after > gain * before
     mean = [g["mean"] for g in result["history"]]
-    assert np.mean(mean[-3:]) > 2 * mean[0]
+    assert np.mean(mean[-3:]) > mean_gain * mean[0]
+
+
+@pytest.mark.parametrize("algorithm", ["xnes", "openai_es"])
+def test_the_evolution_strategies_improve_in_the_issues_budget(algorithm):
+    """20 generations on 20 targets: the training fitness rises (xNES evaluates 15 a generation, so
+    300 in all; a post-evaluated gain needs more than that)."""
+    overrides = ["+robot=icub", "+task=reach", "task.trials=20", "task.duration_s=5", f"algorithm={algorithm}",
+                 "algorithm.generations=20"]
+    history = farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)["history"]
+    best, mean = [g["best"] for g in history], [g["mean"] for g in history]
+    assert max(best[-3:]) > 1.3 * best[0] and np.mean(mean[-3:]) > 1.3 * mean[0]
+
+
+# -- the algorithms of FARSA's and evorobotpy2's libraries ------------------------------
+
+
+def test_generational_ga_truncates_to_the_best_parents_and_elitism_keeps_one_copy_unmutated():
+    from farsa.components.algorithms.generational import GenerationalConfig, GenerationalGA
+
+    ga = GenerationalGA(GenerationalConfig(parents=2, offspring=3, mutation_rate=0.05, elitism=True), 400)
+    state = ga.init(np.random.SeedSequence(0))
+    params, asked = ga.ask(state)
+    assert params.shape == (6, 400)
+    told = ga.tell(asked, np.array([1.0, 9.0, 3.0, 9.0, 0.0, 2.0]))  # ties: the earlier one ranks first
+    population = asked["population"]
+    np.testing.assert_array_equal(told["selected"], population[[1, 3]])
+    children = told["population"]
+    np.testing.assert_array_equal(children[0], population[1])  # the elite, as it was
+    for child, parent in zip(children[1:], [1, 1, 3, 3, 3]):
+        flipped = np.unpackbits(child ^ population[parent]).mean()
+        assert 0.02 < flipped < 0.08  # a mutated copy of its own parent
+    assert told["best_fitness"] == 9.0 and np.array_equal(told["best_params"], params[1])
+    np.testing.assert_array_equal(ga.candidates(told), params[[1, 3]])
+
+
+def test_xnes_uses_the_papers_population_utilities_and_learning_rates():
+    from farsa.components.algorithms.xnes import Xnes, XnesConfig
+
+    d = 46
+    es = Xnes(XnesConfig(), d)
+    assert es.population == 4 + int(np.floor(3 * np.log(d))) == 15
+    assert es.scale_rate == pytest.approx(3 * (3 + np.log(d)) / (5 * d * np.sqrt(d)))
+    assert es.utilities.sum() == pytest.approx(0.0, abs=1e-12) and np.all(np.diff(es.utilities) <= 0)
+    assert np.count_nonzero(np.isclose(es.utilities, -1 / 15)) == 7  # the worse half pushes alike: max(0, ...) - 1/lambda
+    # on a sphere the scale shrinks and the covariance stays symmetric positive definite
+    state = es.init(np.random.SeedSequence(2))
+    for _ in range(200):
+        params, state = es.ask(state)
+        state = es.tell(state, -np.square(params - 1.0).sum(axis=1))
+    assert state["sigma"] < 0.5 and np.abs(state["centre"] - 1.0).max() < 0.2
+    cov = state["B"] @ state["B"].T
+    assert np.all(np.linalg.eigvalsh(cov) > 0)
+
+
+def test_openai_es_mirrors_its_samples_and_steps_by_adam_along_centred_ranks():
+    from farsa.components.algorithms.openai_es import OpenaiEs, OpenaiEsConfig, centred_ranks
+
+    np.testing.assert_allclose(centred_ranks(np.array([3.0, -1.0, 7.0, 0.0])), [1 / 6, -0.5, 0.5, -1 / 6])
+    es = OpenaiEs(OpenaiEsConfig(samples=4, noise_std=0.1, step_size=0.01), 3)
+    params, asked = es.ask(es.init(np.random.SeedSequence(1)))
+    np.testing.assert_allclose(params[0::2] + params[1::2], 0.0, atol=1e-15)  # pairs around the centre 0
+    np.testing.assert_allclose(params[0::2], 0.1 * asked["eps"])
+    target = np.array([1.0, -1.0, 0.5])
+    told = es.tell(asked, -np.square(params - target).sum(axis=1))
+    # Adam's first step moves every coordinate by the step size, along the gradient's sign
+    step = told["centre"] - asked["centre"]
+    np.testing.assert_allclose(np.abs(step), 0.01, rtol=1e-5)
+    ranks = centred_ranks(-np.square(params - target).sum(axis=1))
+    np.testing.assert_array_equal(np.sign(step), np.sign((ranks[0::2] - ranks[1::2]) @ asked["eps"]))
+    np.testing.assert_array_equal(es.candidates(told)[1], told["centre"])
+
+
+def test_separable_cmaes_keeps_a_diagonal_covariance_and_resumes_bit_for_bit(tmp_path):
+    from farsa import checkpoint
+    from farsa.components.algorithms.cmaes import Cmaes, CmaesConfig
+
+    cfg = CmaesConfig(population=8, diagonal=True)
+
+    def run(resume_at):
+        es = Cmaes(cfg, 30)
+        state, asked_all = es.init(np.random.SeedSequence(4)), []
+        for generation in range(6):
+            if generation == resume_at:
+                checkpoint.save(tmp_path, {"algorithm": state})
+                es, state = Cmaes(cfg, 30), checkpoint.load(tmp_path)["algorithm"]
+            params, state = es.ask(state)
+            state = es.tell(state, -np.square(params - 1).sum(axis=1))
+            asked_all.append(params)
+        return es, state, asked_all
+
+    es, state, whole = run(None)
+    assert es.describe()["covariance"] == "diagonal (separable)"
+    assert es._live[0].sm.C.ndim == 1  # pycma's diagonal model: a vector of variances
+    _, _, resumed = run(3)
+    for a, b in zip(whole, resumed):
+        np.testing.assert_array_equal(a, b)

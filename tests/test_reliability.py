@@ -68,7 +68,12 @@ KILLED = {
 }
 
 
-@pytest.mark.parametrize("case", KILLED)
+# every other algorithm, its state checkpointed as it is: slow checks
+SLOW_KILLED = ("generational", "xnes", "openai_es")
+KILLED |= {f"{name}-kinematic": (RUN + [f"algorithm={name}"], 7) for name in SLOW_KILLED}
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.split("-")[0] in SLOW_KILLED else c for c in KILLED])
 def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     args, kill_after = KILLED[case]
     whole = run_farsa(args + [f"hydra.run.dir={tmp_path / 'whole'}"], cwd=tmp_path)

@@ -33,6 +33,7 @@ class CmaesConfig(AlgorithmConfig):
     name: str = "cmaes"
     population: int = 40
     sigma0: float = 1.0
+    diagonal: bool = False  # separable CMA-ES (Ros & Hansen 2008): pycma's CMA_diagonal, a diagonal covariance
 
 
 @register("algorithm", "cmaes")
@@ -52,7 +53,8 @@ class Cmaes(Algorithm):
     def _fresh(self, cma_seed: int) -> cma.CMAEvolutionStrategy:
         r = self.cfg.weight_range
         return cma.CMAEvolutionStrategy(np.zeros(self.num_parameters), self.cfg.sigma0,
-                                        {"popsize": self.cfg.population, "bounds": [-r, r], "seed": cma_seed, "verbose": -9})
+                                        {"popsize": self.cfg.population, "bounds": [-r, r], "seed": cma_seed, "verbose": -9,
+                                         "CMA_diagonal": bool(self.cfg.diagonal)})
 
     def _snapshot(self, es, state: dict) -> dict:
         """The state after a tell: pycma's, exported."""
@@ -99,4 +101,5 @@ class Cmaes(Algorithm):
 
     def describe(self) -> dict:
         return super().describe() | {"population": self.cfg.population, "sigma0": self.cfg.sigma0,
+                                     "covariance": "diagonal (separable)" if self.cfg.diagonal else "full",
                                      "genes": f"real, bounded to [-{self.cfg.weight_range}, {self.cfg.weight_range}]"}

@@ -29,6 +29,8 @@ from farsa.errors import require
 from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
+from ._bit_genome import decode, generator, mutate
+
 
 @dataclasses.dataclass
 class SteadyStateConfig(AlgorithmConfig):
@@ -39,13 +41,6 @@ class SteadyStateConfig(AlgorithmConfig):
     initial_mutation_rate: float = 0.5  # FARSA's: the first generation flips half the bits
     mutation_decay: float = 0.01  # per generation: 0.05 from generation 45
     average_parent_fitness: bool = True
-
-
-def generator(state: dict) -> np.random.Generator:
-    """The state's random stream, continued where it stopped."""
-    bits = np.random.PCG64()
-    bits.state = state
-    return np.random.Generator(bits)
 
 
 @register("algorithm", "steady_state")
@@ -66,17 +61,11 @@ class SteadyStateGA(Algorithm):
                 "told": 0, "rng": rng.bit_generator.state, "best_params": None, "best_fitness": -np.inf}
 
     def decode(self, genes: np.ndarray) -> np.ndarray:
-        r = self.cfg.weight_range
-        return r - genes.astype(np.float64) / 255.0 * 2.0 * r
-
-    def mutate(self, genes: np.ndarray, rng: np.random.Generator, rate: float) -> np.ndarray:
-        bits = np.unpackbits(genes[..., None], axis=-1)
-        flips = rng.random(bits.shape) < rate
-        return np.packbits(bits ^ flips, axis=-1)[..., 0]
+        return decode(genes, self.cfg.weight_range)
 
     def ask(self, state: dict) -> tuple[np.ndarray, dict]:
         rng = generator(state["rng"])
-        offspring = self.mutate(state["parents"], rng, self.mutation_rate(int(state["told"])))
+        offspring = mutate(state["parents"], rng, self.mutation_rate(int(state["told"])))
         return self.decode(np.concatenate([state["parents"], offspring])), state | {"offspring": offspring,
                                                                                    "rng": rng.bit_generator.state}
 
