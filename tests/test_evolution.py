@@ -167,6 +167,7 @@ def test_xnes_uses_the_papers_population_utilities_and_learning_rates():
     assert es.utilities.sum() == pytest.approx(0.0, abs=1e-12) and np.all(np.diff(es.utilities) <= 0)
     assert np.count_nonzero(np.isclose(es.utilities, -1 / 15)) == 7  # the worse half pushes alike: max(0, ...) - 1/lambda
     # on a sphere the scale shrinks and the covariance stays symmetric positive definite
+    es = Xnes(XnesConfig(), 5)
     state = es.init(np.random.SeedSequence(2))
     for _ in range(200):
         params, state = es.ask(state)
@@ -214,7 +215,9 @@ def test_separable_cmaes_keeps_a_diagonal_covariance_and_resumes_bit_for_bit(tmp
 
     es, state, whole = run(None)
     assert es.describe()["covariance"] == "diagonal (separable)"
-    assert es._live[0].sm.C.ndim == 1  # pycma's diagonal model: a vector of variances
+    live = es._live[0]  # pycma's separable model: a constant sampler, the scaling per coordinate adapted
+    assert type(live.sm).__name__ == "GaussStandardConstant" and np.ptp(live.sigma_vec.scaling) > 0
+    assert not any(np.shape(v) == (30, 30) for v in state["es"].values())  # no covariance matrix to keep
     _, _, resumed = run(3)
     for a, b in zip(whole, resumed):
         np.testing.assert_array_equal(a, b)
