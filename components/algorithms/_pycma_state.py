@@ -17,7 +17,8 @@ import copy
 import numpy as np
 
 SKIP = frozenset({"opts", "inopts", "inputargs", "logger", "timer", "gp", "boundary_handler", "const",
-                  "more_to_write", "_stopdict", "callbackstop", "adapt_sigma._es_opts", "sm._parameters",
+                  "more_to_write", "_stopdict", "callbackstop", "adapt_sigma._es_opts",
+                  "sm._parameters", "sm._mueff", "sm._lam",  # a cache: the fresh strategy's own stays consistent
                   "sigma_vec._parameters", "_round_integer_variables",
                   "_tell2_args"})  # _tell2_args: the last tell's arguments, kept for debugging only
 # key suffixes: a list of arrays; a numpy scalar; a list of floats, some of them numpy's (the mask
