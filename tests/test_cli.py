@@ -27,7 +27,7 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("task.encodings.unsteady.sensors.0.name=sonar",
          "unknown sensor 'sonar'; available: ground, image_offset, infrared, joint_position, light, linear_camera, "
          "relative_position, signal_receiver, touch, traction, wheel_speed"),
-        ("network.neuron=spiking", "unknown neuron 'spiking'; available: leaky_integrator, logistic, threshold"),
+        ("network.neuron=spiking", "unknown neuron 'spiking'; available: gaussian, leaky_integrator, logistic, periodic, ramp, threshold, winner_take_all"),
         ("task.encodings.unsteady.actuators.0.joints=[torso_yaw,l_wrist_twist]",
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),
         ("task.encoding=stedy", "unknown task.encoding 'stedy' (did you mean 'steady'?)"),

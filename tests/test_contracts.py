@@ -218,6 +218,11 @@ def test_every_neuron_outputs_0_1_of_the_right_shape(kind, name):
     params = np.random.default_rng(1).uniform(-5, 5, (2, 1, 4, neuron.params_per_neuron)) if neuron.params_per_neuron else None
     out = neuron.activate(net, np.full((2, 3, 4), 0.5), params)
     assert out.shape == net.shape and np.all((out >= 0) & (out <= 1))
+    kernel = neuron.kernel()  # the fused loop's one-neuron version, where there is one, agrees
+    if kernel is not None:
+        each = params if params is not None else np.zeros((2, 1, 4, 0))
+        one = [[[kernel(net[p, t, i], 0.5, each[p, 0, i]) for i in range(4)] for t in range(3)] for p in range(2)]
+        np.testing.assert_allclose(one, out, rtol=1e-12, atol=1e-15)
 
 
 # -- algorithms -----------------------------------------------------------------------

@@ -5,7 +5,7 @@ defaults:
 
 name: layered
 hidden: 4
-neuron: logistic  # logistic | leaky_integrator | threshold
+neuron: logistic  # the hidden layer's: logistic | leaky_integrator | threshold | gaussian | ramp | periodic | winner_take_all
 frozen: {}
 circuits: []  # hand-set sub-networks: {sensor: <tag>, actuator: <tag>, weights, biases}
 clamp: null

@@ -1,0 +1,22 @@
+"""NNFw's Gaussian output function with its defaults (centre 0, variance 1, max 1):
+o = exp(-net^2). A unit answers to a band of net input, not a half-line."""
+
+import numba
+import numpy as np
+
+from farsa.interfaces import Neuron
+from farsa.registry import register
+
+
+@register("neuron", "gaussian")
+class Gaussian(Neuron):
+    def activate(self, net, previous, params):
+        return np.exp(-np.square(net))
+
+    def kernel(self):
+        return _activate_one
+
+
+@numba.njit(cache=True)
+def _activate_one(net, previous, params):  # pragma: no cover - compiled
+    return np.exp(-net * net)

@@ -1,0 +1,22 @@
+"""NNFw's periodic output function that stays in [0, 1] (its PseudoGaussFunction, phase 0,
+span 1, amplitude 1): o = (sin(2 pi (net + 1/4)) + 1) / 2, a peak at every integer net."""
+
+import numba
+import numpy as np
+
+from farsa.interfaces import Neuron
+from farsa.registry import register
+
+
+@register("neuron", "periodic")
+class Periodic(Neuron):
+    def activate(self, net, previous, params):
+        return 0.5 * (np.sin(2.0 * np.pi * (net + 0.25)) + 1.0)
+
+    def kernel(self):
+        return _activate_one
+
+
+@numba.njit(cache=True)
+def _activate_one(net, previous, params):  # pragma: no cover - compiled
+    return 0.5 * (np.sin(2.0 * np.pi * (net + 0.25)) + 1.0)
