@@ -65,17 +65,26 @@ def per_trial_fitness(name: str) -> dict:
             "sensor_sums": np.asarray(trace.sensors).tolist(), "final_qpos": trace.qpos.tolist()}
 
 
+# MuJoCo's contact physics differs across CPUs in the last bits (its SIMD paths), and contacts
+# amplify that: the grasp's figures moved by 6e-9 relative on an AMD EPYC against the machine that
+# recorded them, its summed sensor readings by 2.4e-6 and a ball's final place by 0.04 mm. A change of
+# physics or fitness moves them by far more.
+CROSS_CPU_RTOL = {"reach_grasp": 1e-5, "reach_grasp-scripted": 1e-5, "reach-dynamic": 1e-5, "discrimination-dynamic": 1e-5}
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_fixed_genomes_score_as_recorded(name):
     recorded = json.loads(DATA.read_text())[name]
     now = per_trial_fitness(name)
+    rtol = CROSS_CPU_RTOL.get(name, 1e-9)
     assert now["num_parameters"] == recorded["num_parameters"]
-    np.testing.assert_allclose(now["per_trial"], recorded["per_trial"], rtol=1e-9, atol=1e-12, err_msg=f"{name}: fitness")
+    np.testing.assert_allclose(now["per_trial"], recorded["per_trial"], rtol=rtol, atol=1e-12, err_msg=f"{name}: fitness")
     assert now["details"].keys() == recorded["details"].keys()
     for key, value in recorded["details"].items():
-        np.testing.assert_allclose(now["details"][key], value, rtol=1e-9, atol=1e-12, err_msg=f"{name}: {key}")
+        np.testing.assert_allclose(now["details"][key], value, rtol=rtol, atol=1e-12, err_msg=f"{name}: {key}")
     for key in ("sensor_sums", "final_qpos"):
-        np.testing.assert_allclose(now[key], recorded[key], rtol=1e-9, atol=1e-9, err_msg=f"{name}: {key}")
+        atol = 1e-4 if name in CROSS_CPU_RTOL else 1e-9  # metres and radians: 0.1 mm
+        np.testing.assert_allclose(now[key], recorded[key], rtol=rtol, atol=atol, err_msg=f"{name}: {key}")
 
 
 if __name__ == "__main__":
