@@ -76,8 +76,10 @@ def test_every_group_component_has_its_yaml(kind, name):
     assert OmegaConf.create(yaml.read_text()).name == name
 
 
-# engine=warp runs any dynamic preset on a GPU (one override); a preset of its own could not run without one
-USED = [used for used in components("robot", "task", "sensor", "actuator", "network", "engine") if used != ("engine", "warp")]
+# engine=warp runs any dynamic preset on a GPU (one override); a preset of its own could not run without one.
+# A network other than the presets' is one override away too (network=rbf): the networks' test below evolves each.
+USED = [used for used in components("robot", "task", "sensor", "actuator", "network", "engine")
+        if used != ("engine", "warp") and not (used[0] == "network" and used[1] != "layered")]
 
 
 @pytest.mark.parametrize("kind, name", USED, ids=ids(USED))
@@ -184,6 +186,13 @@ def test_every_engine_steps_only_the_simulations_it_is_told(kind, name):
 
 # -- networks and neurons -------------------------------------------------------------
 NETWORKS = components("network")
+
+
+@pytest.mark.parametrize("kind, name", NETWORKS, ids=ids(NETWORKS))
+def test_every_network_evolves_on_the_reach_preset(kind, name):
+    overrides = ["+robot=icub", "+task=reach", f"network={name}", "task.trials=20", "algorithm.generations=25"]
+    mean = [g["mean"] for g in farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)["history"]]
+    assert np.mean(mean[-3:]) > 2 * mean[0]
 
 
 @pytest.mark.parametrize("kind, name", NETWORKS, ids=ids(NETWORKS))

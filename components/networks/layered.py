@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import re
 from typing import Any, Dict, List
 
 import numba
@@ -26,6 +25,8 @@ from farsa import registry
 from farsa.interfaces import ComponentConfig, Kernel, Network
 from farsa.errors import FarsaError, closest, require
 from ..neurons.logistic import logistic, logistic_one
+from . import _parameter_blocks as parameter_blocks
+from ._neuron_clamps import NeuronClamps
 
 
 @dataclasses.dataclass
@@ -50,7 +51,7 @@ class LayeredConfig(ComponentConfig):
 
 
 @registry.register("network", "layered")
-class Layered(Network):
+class Layered(NeuronClamps, Network):
     Config = LayeredConfig
 
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
@@ -69,12 +70,7 @@ class Layered(Network):
         if k:
             blocks.append(("alpha_hidden" if k == 1 else "params_hidden", (h, k) if k > 1 else (h,)))
         blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out", (n_in, n_out)), ("b_out", (n_out,))]
-        self.blocks, offset = {}, 0
-        for block, shape in blocks:
-            size = int(np.prod(shape))
-            self.blocks[block] = (slice(offset, offset + size), shape)
-            offset += size
-        self.num_total = offset
+        self.blocks, self.num_total = parameter_blocks.layout(blocks)
         self.labels = self._labels()
         self.free = np.ones(self.num_total, dtype=bool)
         self.frozen_values = np.zeros(self.num_total)
@@ -107,23 +103,6 @@ class Layered(Network):
         return {"inputs": found["sensor"], "outputs": found["actuator"], "weights": weights, "biases": biases,
                 "name": f"{circuit.sensor}->{circuit.actuator}"}
 
-    def neuron_labels(self) -> list[str]:
-        """Every neuron a lesion or clamp can name."""
-        return [f"{layer}.{i}" for layer, size in (("sensor", self.n_in), ("hidden", self.n_hidden), ("motor", self.n_out))
-                for i in range(size)]
-
-    def set_clamp(self, clamp: dict) -> None:
-        """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
-        parsed = []
-        for label, value in clamp.items():
-            match = re.fullmatch(r"(sensor|hidden|motor)\.(\d+)", str(label))
-            size = {"sensor": self.n_in, "hidden": self.n_hidden, "motor": self.n_out}.get(match.group(1)) if match else 0
-            if not match or int(match.group(2)) >= size:
-                raise FarsaError(f"cannot clamp '{label}': use sensor.<0..{self.n_in - 1}>, "
-                                 f"hidden.<0..{self.n_hidden - 1}> or motor.<0..{self.n_out - 1}>")
-            parsed.append((match.group(1), int(match.group(2)), float(value)))
-        self._clamp = parsed
-
     def full_parameters(self, genomes: np.ndarray) -> np.ndarray:
         """(P, num_parameters) free parameters -> (P, num_total) with the frozen ones."""
         genomes = np.atleast_2d(genomes)
@@ -137,8 +116,7 @@ class Layered(Network):
         self.P, self.T = len(full), copies
 
         def block(name):
-            sl, shape = self.blocks[name]
-            return full[:, sl].reshape((len(full),) + shape)
+            return parameter_blocks.view(full, self.blocks, name)
 
         self.w_in_hidden, self.b_hidden = block("w_in_hidden"), block("b_hidden")[:, None, :]
         self.hidden_params = None
@@ -191,11 +169,6 @@ class Layered(Network):
 
     def hidden_state(self, row: int) -> np.ndarray:
         return np.array(self.hidden[row // self.T, row % self.T], dtype=float) if self.n_hidden else np.zeros(0)
-
-    def _apply_clamp(self, layer: str, values: np.ndarray) -> None:
-        for which, index, value in self._clamp:
-            if which == layer:
-                values[..., index] = value
 
     def describe(self) -> dict:
         return {
