@@ -36,3 +36,48 @@ def test_rbf_lesions_and_clamps_by_label():
     assert "hidden.2" in network.neuron_labels()
     with pytest.raises(FarsaError, match="cannot clamp 'hidden.3'"):
         network.set_clamp({"hidden.3": 1.0})
+
+
+# -- Evonet's options on the layered network -------------------------------------------
+
+
+def _layered(**options):
+    from farsa.components.networks.layered import Layered, LayeredConfig
+
+    return Layered(LayeredConfig(hidden=2, **options), ["s:a", "s:b", "s:c"], ["m:x", "m:y"])
+
+
+def test_the_classic_layered_network_keeps_its_genome_layout_and_its_kernel():
+    network = _layered()
+    assert list(network.blocks) == ["w_in_hidden", "b_hidden", "w_hidden_out", "b_out"] and network.num_parameters == 3 * 2 + 2 + 2 * 2 + 2
+    network.load(np.zeros((1, network.num_parameters)), 1)
+    assert network.kernel() is not None
+
+
+def test_evonets_connection_options_add_their_blocks_and_shape_the_step():
+    network = _layered(recurrent_hidden=True, recurrent_motors=True, input_to_motors=True, hidden_bias=False)
+    assert list(network.blocks) == ["w_in_hidden", "w_hidden_hidden", "w_hidden_out", "b_out", "w_in_out", "w_out_out"]
+    assert network.num_parameters == 3 * 2 + 2 * 2 + 2 * 2 + 2 + 3 * 2 + 2 * 2
+    network.load(np.zeros((1, network.num_parameters)), 1)
+    assert network.kernel() is None  # Evonet's options run the numpy step
+    # only sensors -> motors: motor k = logistic(sum_i x_i w_ik + b_k)
+    genome = np.zeros(network.num_parameters)
+    sl, _ = network.blocks["w_in_out"]
+    genome[sl] = np.arange(6) / 6
+    network.load(genome[None], 1)
+    x = np.array([[0.2, 0.4, 0.6]])
+    expected = 1 / (1 + np.exp(-(x @ (np.arange(6) / 6).reshape(3, 2))))
+    np.testing.assert_allclose(network.step(x), expected)
+    # recurrent motors: the previous output feeds back
+    genome[network.blocks["w_out_out"][0]] = [1.0, 0.0, 0.0, 0.0]  # motor 0 -> motor 0
+    network.load(genome[None], 1)
+    first = network.step(x)
+    second = network.step(x)
+    net = (x @ (np.arange(6) / 6).reshape(3, 2))[0, 0]
+    np.testing.assert_allclose(second[0, 0], 1 / (1 + np.exp(-(net + first[0, 0]))))
+    assert second[0, 1] == pytest.approx(first[0, 1])
+
+
+def test_a_motor_neuron_type_with_its_own_parameter():
+    network = _layered(motor_neuron="leaky_integrator")
+    assert "alpha_out" in network.blocks and network.describe()["layers"][2]["neuron"] == "leaky_integrator"

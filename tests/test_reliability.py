@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from conftest import SUBMITIT, run_farsa
 from mcap.reader import make_reader
+from omegaconf import OmegaConf
 
 import farsa
 from farsa import checkpoint
@@ -134,6 +135,24 @@ def test_resume_refuses_a_changed_config_and_a_finished_run(tmp_path):
     longer = run_farsa(RUN[:-1] + ["algorithm.generations=3", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
     assert longer.returncode == 0, longer.stderr[-2000:]
     assert open_run(run_dir).generations["generation"].tolist() == [0, 1, 2]
+
+
+def test_a_run_from_before_a_component_gained_options_resumes(tmp_path):
+    run_dir = tmp_path / "run"
+    assert run_farsa(RUN[:-1] + ["algorithm.generations=2", f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
+    state = checkpoint.load(run_dir)
+    older = OmegaConf.create(state["config"])  # as saved before the layered network had Evonet's options
+    for key in ("recurrent_hidden", "recurrent_motors", "input_to_motors", "hidden_bias", "motor_bias", "motor_neuron"):
+        del older.network[key]
+    checkpoint.save(run_dir, state | {"config": OmegaConf.to_yaml(older)})
+    resumed = run_farsa(RUN[:-1] + ["algorithm.generations=3", "resume=true", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    # an option given away from its default is still a change
+    state = checkpoint.load(run_dir)
+    checkpoint.save(run_dir, state | {"config": OmegaConf.to_yaml(older)})
+    changed = run_farsa(RUN[:-1] + ["algorithm.generations=4", "network.recurrent_hidden=true", "resume=true",
+                                    f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    assert changed.returncode == 2 and "network.recurrent_hidden (False -> True)" in changed.stderr
 
 
 def test_a_torn_log_is_read_and_recovered(tmp_path):

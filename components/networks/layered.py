@@ -42,6 +42,14 @@ class LayeredConfig(ComponentConfig):
     name: str = "layered"
     hidden: int = 4
     neuron: str = "logistic"  # the hidden neurons' type, from the neuron registry
+    motor_neuron: str = "logistic"  # the evolved motors' type (a circuit's motors stay logistic)
+    # Evonet's connection options: hidden -> hidden and motor -> motor from the previous step,
+    # sensors -> motors beside the hidden layer, and a bias per layer
+    recurrent_hidden: bool = False
+    recurrent_motors: bool = False
+    input_to_motors: bool = False
+    hidden_bias: bool = True
+    motor_bias: bool = True
     # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
     # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
     frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
@@ -58,6 +66,7 @@ class Layered(NeuronClamps, Network):
         super().__init__(cfg, inputs, outputs, tags)
         require(cfg.hidden >= 0, "network.hidden", "0 or more", cfg.hidden)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
+        self.motor_neuron = registry.lookup("neuron", cfg.motor_neuron)(None)
         self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]
         fixed_in = {i for c in self.circuits for i in c["inputs"]}
         fixed_out = {k for c in self.circuits for k in c["outputs"]}
@@ -66,10 +75,24 @@ class Layered(NeuronClamps, Network):
         self.n_hidden = cfg.hidden
         k = self.neuron.params_per_neuron
         n_in, h, n_out = len(self.evolved_in), self.n_hidden, len(self.evolved_out)
-        blocks = [("w_in_hidden", (n_in, h)), ("b_hidden", (h,))]
+        # the defaults' blocks first, in their order: a genome of the classic network keeps its layout
+        blocks = [("w_in_hidden", (n_in, h))] + ([("b_hidden", (h,))] if cfg.hidden_bias else [])
         if k:
             blocks.append(("alpha_hidden" if k == 1 else "params_hidden", (h, k) if k > 1 else (h,)))
-        blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out", (n_in, n_out)), ("b_out", (n_out,))]
+        if cfg.recurrent_hidden and h:
+            blocks.append(("w_hidden_hidden", (h, h)))
+        blocks += [("w_hidden_out", (h, n_out)) if h else ("w_in_out", (n_in, n_out))]
+        blocks += [("b_out", (n_out,))] if cfg.motor_bias else []
+        if cfg.input_to_motors and h:
+            blocks.append(("w_in_out", (n_in, n_out)))
+        if cfg.recurrent_motors:
+            blocks.append(("w_out_out", (n_out, n_out)))
+        m = self.motor_neuron.params_per_neuron
+        if m:
+            blocks.append(("alpha_out" if m == 1 else "params_out", (n_out, m) if m > 1 else (n_out,)))
+        # the classic network (the presets') runs the compiled kernel; Evonet's options the numpy step
+        self.extended = (cfg.recurrent_hidden or cfg.recurrent_motors or cfg.input_to_motors or not cfg.hidden_bias
+                         or not cfg.motor_bias or cfg.motor_neuron != "logistic")
         self.blocks, self.num_total = parameter_blocks.layout(blocks)
         self.labels = self._labels()
         self.free = np.ones(self.num_total, dtype=bool)
@@ -118,13 +141,24 @@ class Layered(NeuronClamps, Network):
         def block(name):
             return parameter_blocks.view(full, self.blocks, name)
 
-        self.w_in_hidden, self.b_hidden = block("w_in_hidden"), block("b_hidden")[:, None, :]
+        def optional(name, shape):  # a block the config leaves out: zeros
+            return block(name) if name in self.blocks else np.zeros((len(full),) + shape)
+
+        h, n_in, n_out = self.n_hidden, len(self.evolved_in), len(self.evolved_out)
+        self.w_in_hidden, self.b_hidden = block("w_in_hidden"), optional("b_hidden", (h,))[:, None, :]
         self.hidden_params = None
         if self.neuron.params_per_neuron:
             name = "alpha_hidden" if self.neuron.params_per_neuron == 1 else "params_hidden"
             self.hidden_params = block(name).reshape(len(full), 1, self.n_hidden, -1)
         self.w_out = block("w_hidden_out") if self.n_hidden else block("w_in_out")
-        self.b_out = block("b_out")[:, None, :]
+        self.b_out = optional("b_out", (n_out,))[:, None, :]
+        self.w_hidden_hidden = block("w_hidden_hidden") if "w_hidden_hidden" in self.blocks else None
+        self.w_in_motors = block("w_in_out") if h and "w_in_out" in self.blocks else None
+        self.w_out_out = block("w_out_out") if "w_out_out" in self.blocks else None
+        self.motor_params = None
+        if self.motor_neuron.params_per_neuron:
+            name = "alpha_out" if self.motor_neuron.params_per_neuron == 1 else "params_out"
+            self.motor_params = block(name).reshape(len(full), 1, n_out, -1)
         self.reset()
 
     def reset(self) -> None:
@@ -138,26 +172,34 @@ class Layered(NeuronClamps, Network):
             x = x.copy()
             self._apply_clamp("sensor", x)
         evolved = x if not self.circuits else x[..., self.evolved_in]
+        previous = self.motor[..., self.evolved_out] if self.extended else None  # the motors' last output
         if self.n_hidden:
             net = np.matmul(evolved, self.w_in_hidden) + self.b_hidden
+            if self.w_hidden_hidden is not None:
+                net = net + np.matmul(self.hidden, self.w_hidden_hidden)
             self.hidden = self.neuron.activate(net, self.hidden, self.hidden_params)
             self._apply_clamp("hidden", self.hidden)
             net_out = np.matmul(self.hidden, self.w_out) + self.b_out
+            if self.w_in_motors is not None:
+                net_out = net_out + np.matmul(evolved, self.w_in_motors)
         else:
             net_out = np.matmul(evolved, self.w_out) + self.b_out
+        if self.w_out_out is not None:
+            net_out = net_out + np.matmul(previous, self.w_out_out)
+        motors = logistic(net_out) if not self.extended else self.motor_neuron.activate(net_out, previous, self.motor_params)
         if self.circuits:
-            self.motor[..., self.evolved_out] = logistic(net_out)
+            self.motor[..., self.evolved_out] = motors
             for circuit in self.circuits:
                 self.motor[..., circuit["outputs"]] = logistic(x[..., circuit["inputs"]] @ circuit["weights"] + circuit["biases"])
         else:
-            self.motor = logistic(net_out)
+            self.motor = motors
         self._apply_clamp("motor", self.motor)
         return self.motor.reshape(self.P * self.T, self.n_out)
 
     def kernel(self) -> Kernel | None:
         """`step` for one row, where no circuit or clamp is in play and the hidden neuron has a kernel."""
         activate = self.neuron.kernel()
-        if self.circuits or self._clamp or activate is None:
+        if self.circuits or self._clamp or activate is None or self.extended:
             return None
         P, h = self.P, self.n_hidden
         params = np.zeros((P, h, 0)) if self.hidden_params is None else self.hidden_params.reshape(P, h, -1)
@@ -176,8 +218,11 @@ class Layered(NeuronClamps, Network):
             "layers": [
                 {"layer": "sensors", "size": len(self.evolved_in), "neuron": "input"},
                 {"layer": "hidden", "size": self.n_hidden, "neuron": self.cfg.neuron},
-                {"layer": "motors", "size": len(self.evolved_out), "neuron": "logistic"},
+                {"layer": "motors", "size": len(self.evolved_out), "neuron": self.cfg.motor_neuron},
             ],
+            "connections": [name for name, on in (("hidden -> hidden (recurrent)", "w_hidden_hidden" in self.blocks),
+                                                  ("sensors -> motors", self.n_hidden and "w_in_out" in self.blocks),
+                                                  ("motors -> motors (recurrent)", "w_out_out" in self.blocks)) if on],
             "circuits": [{"circuit": c["name"], "inputs": len(c["inputs"]), "outputs": len(c["outputs"]),
                           "frozen_weights": int(c["weights"].size), "frozen_biases": int(c["biases"].size)}
                          for c in self.circuits],
