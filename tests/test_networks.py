@@ -81,3 +81,54 @@ def test_evonets_connection_options_add_their_blocks_and_shape_the_step():
 def test_a_motor_neuron_type_with_its_own_parameter():
     network = _layered(motor_neuron="leaky_integrator")
     assert "alpha_out" in network.blocks and network.describe()["layers"][2]["neuron"] == "leaky_integrator"
+
+
+# -- Hebbian plasticity -----------------------------------------------------------------
+
+
+def _plastic(rule, hidden=0):
+    from farsa.components.networks.layered import Layered, LayeredConfig
+
+    return Layered(LayeredConfig(hidden=hidden, plasticity="hebbian", hebbian_rule=rule, max_learning_rate=0.1),
+                   ["s:a", "s:b"], ["m:x"])
+
+
+def _genome(network, **blocks):
+    genome = np.zeros(network.num_parameters)
+    for name, value in blocks.items():
+        genome[network.blocks[name][0]] = value
+    return genome[None]
+
+
+@pytest.mark.parametrize("rule", ["hebb", "oja", "abcd"])
+def test_hebbian_weights_change_by_the_rule_during_a_trial_and_restart_with_it(rule):
+    network = _plastic(rule)
+    coefficients = {"abcd_out": [2.5, -5.0, 0.0, 5.0]} if rule == "abcd" else {}  # A 0.5, B -1, C 0, D 1
+    network.load(_genome(network, w_in_out=[1.0, -2.0], eta_out=5.0, **coefficients), 3)  # eta 0.1
+    x = np.array([[0.5, 0.25]] * 3)
+    post = network.step(x)[0, 0]
+    assert post == pytest.approx(1 / (1 + np.exp(-(0.5 - 0.5))))
+    pre, w = np.array([0.5, 0.25]), np.array([1.0, -2.0])
+    change = {"hebb": pre * post, "oja": post * (pre - post * w), "abcd": 0.5 * pre * post - pre + 1.0}[rule]
+    np.testing.assert_allclose(network.learning["out"][:, :, :, 0], np.broadcast_to(w + 0.1 * change, (1, 3, 2)))
+    network.reset()  # a new trial starts from the genome's weights
+    np.testing.assert_array_equal(network.learning["out"][0, 0, :, 0], w)
+
+
+def test_oja_keeps_the_weights_bounded_where_plain_hebb_grows_them():
+    grown = {}
+    for rule in ("hebb", "oja"):
+        network = _plastic(rule, hidden=2)
+        network.load(_genome(network, eta_hidden=5.0, eta_out=5.0, w_in_hidden=[0.5] * 4, w_hidden_out=[0.5, 0.5]), 1)
+        for _ in range(500):
+            network.step(np.array([[1.0, 1.0]]))
+        grown[rule] = np.abs(network.learning["hidden"]).max()
+    assert grown["hebb"] == 5.0 and grown["oja"] < 1.5  # hebb runs into the weight bound
+
+
+def test_a_plastic_network_is_evolvable_and_says_so():
+    network = _plastic("abcd", hidden=3)
+    assert {"eta_hidden", "abcd_hidden", "eta_out", "abcd_out"} <= set(network.blocks)
+    assert network.describe()["plasticity"] == "hebbian (abcd) on hidden, out"
+    network.load(np.zeros((1, network.num_parameters)), 1)
+    assert network.kernel() is None

@@ -25,6 +25,7 @@ from farsa import registry
 from farsa.interfaces import ComponentConfig, Kernel, Network
 from farsa.errors import FarsaError, closest, require
 from ..neurons.logistic import logistic, logistic_one
+from . import _hebbian as hebbian
 from . import _parameter_blocks as parameter_blocks
 from ._neuron_clamps import NeuronClamps
 
@@ -50,6 +51,11 @@ class LayeredConfig(ComponentConfig):
     input_to_motors: bool = False
     hidden_bias: bool = True
     motor_bias: bool = True
+    # Hebbian plasticity of the sensor -> hidden and hidden -> motor weights during a trial
+    # (components/networks/_hebbian.py): none | hebbian, by the rule hebb | oja | abcd
+    plasticity: str = "none"
+    hebbian_rule: str = "abcd"
+    max_learning_rate: float = 0.1
     # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
     # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
     frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
@@ -65,6 +71,9 @@ class Layered(NeuronClamps, Network):
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
         super().__init__(cfg, inputs, outputs, tags)
         require(cfg.hidden >= 0, "network.hidden", "0 or more", cfg.hidden)
+        require(cfg.plasticity in ("none", "hebbian"), "network.plasticity", "'none' or 'hebbian'", cfg.plasticity)
+        require(cfg.hebbian_rule in hebbian.RULES, "network.hebbian_rule", " | ".join(hebbian.RULES), cfg.hebbian_rule)
+        require(cfg.max_learning_rate > 0, "network.max_learning_rate", "positive", cfg.max_learning_rate)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
         self.motor_neuron = registry.lookup("neuron", cfg.motor_neuron)(None)
         self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]
@@ -90,9 +99,12 @@ class Layered(NeuronClamps, Network):
         m = self.motor_neuron.params_per_neuron
         if m:
             blocks.append(("alpha_out" if m == 1 else "params_out", (n_out, m) if m > 1 else (n_out,)))
+        self.plastic = ["hidden", "out"] if h and cfg.plasticity == "hebbian" else \
+            ["out"] if cfg.plasticity == "hebbian" else []  # the layers whose incoming weights learn
+        blocks += hebbian.coefficient_blocks(cfg.hebbian_rule, self.plastic)
         # the classic network (the presets') runs the compiled kernel; Evonet's options the numpy step
         self.extended = (cfg.recurrent_hidden or cfg.recurrent_motors or cfg.input_to_motors or not cfg.hidden_bias
-                         or not cfg.motor_bias or cfg.motor_neuron != "logistic")
+                         or not cfg.motor_bias or cfg.motor_neuron != "logistic" or bool(self.plastic))
         self.blocks, self.num_total = parameter_blocks.layout(blocks)
         self.labels = self._labels()
         self.free = np.ones(self.num_total, dtype=bool)
@@ -159,11 +171,21 @@ class Layered(NeuronClamps, Network):
         if self.motor_neuron.params_per_neuron:
             name = "alpha_out" if self.motor_neuron.params_per_neuron == 1 else "params_out"
             self.motor_params = block(name).reshape(len(full), 1, n_out, -1)
+        self.rule = {layer: (hebbian.learning_rate(block(f"eta_{layer}"), self.cfg.max_learning_rate),
+                             hebbian.abcd_coefficients(block(f"abcd_{layer}")) if f"abcd_{layer}" in self.blocks else None)
+                     for layer in self.plastic}
         self.reset()
 
     def reset(self) -> None:
         self.hidden = np.zeros((self.P, self.T, self.n_hidden))
         self.motor = np.zeros((self.P, self.T, self.n_out))
+        if self.plastic:  # each row's weights start the trial at the genome's
+            self.learning = {"hidden": hebbian.per_row(self.w_in_hidden, self.T) if "hidden" in self.plastic else None,
+                             "out": hebbian.per_row(self.w_out, self.T)}
+
+    def _learn(self, layer: str, pre: np.ndarray, post: np.ndarray) -> None:
+        eta, abcd = self.rule[layer]
+        hebbian.update(self.learning[layer], pre, post, eta, abcd, self.cfg.hebbian_rule, hebbian.PARAMETER_RANGE)
 
     def step(self, sensors: np.ndarray) -> np.ndarray:
         """sensors (P*T, n_in) -> motor outputs (P*T, n_out), all in [0, 1]."""
@@ -173,20 +195,28 @@ class Layered(NeuronClamps, Network):
             self._apply_clamp("sensor", x)
         evolved = x if not self.circuits else x[..., self.evolved_in]
         previous = self.motor[..., self.evolved_out] if self.extended else None  # the motors' last output
+        learning = self.learning if self.plastic else {}
         if self.n_hidden:
-            net = np.matmul(evolved, self.w_in_hidden) + self.b_hidden
+            w_in = learning.get("hidden")
+            net = (np.matmul(evolved, self.w_in_hidden) if w_in is None else hebbian.forward(evolved, w_in)) + self.b_hidden
             if self.w_hidden_hidden is not None:
                 net = net + np.matmul(self.hidden, self.w_hidden_hidden)
             self.hidden = self.neuron.activate(net, self.hidden, self.hidden_params)
             self._apply_clamp("hidden", self.hidden)
-            net_out = np.matmul(self.hidden, self.w_out) + self.b_out
-            if self.w_in_motors is not None:
-                net_out = net_out + np.matmul(evolved, self.w_in_motors)
+            feeding = self.hidden
         else:
-            net_out = np.matmul(evolved, self.w_out) + self.b_out
+            feeding = evolved
+        w_out = learning.get("out")
+        net_out = (np.matmul(feeding, self.w_out) if w_out is None else hebbian.forward(feeding, w_out)) + self.b_out
+        if self.n_hidden and self.w_in_motors is not None:
+            net_out = net_out + np.matmul(evolved, self.w_in_motors)
         if self.w_out_out is not None:
             net_out = net_out + np.matmul(previous, self.w_out_out)
         motors = logistic(net_out) if not self.extended else self.motor_neuron.activate(net_out, previous, self.motor_params)
+        if self.plastic:  # the weights learn from this step's pre- and postsynaptic outputs
+            if "hidden" in self.plastic:
+                self._learn("hidden", evolved, self.hidden)
+            self._learn("out", feeding, motors)
         if self.circuits:
             self.motor[..., self.evolved_out] = motors
             for circuit in self.circuits:
@@ -223,6 +253,7 @@ class Layered(NeuronClamps, Network):
             "connections": [name for name, on in (("hidden -> hidden (recurrent)", "w_hidden_hidden" in self.blocks),
                                                   ("sensors -> motors", self.n_hidden and "w_in_out" in self.blocks),
                                                   ("motors -> motors (recurrent)", "w_out_out" in self.blocks)) if on],
+            "plasticity": f"hebbian ({self.cfg.hebbian_rule}) on {', '.join(self.plastic)}" if self.plastic else "none",
             "circuits": [{"circuit": c["name"], "inputs": len(c["inputs"]), "outputs": len(c["outputs"]),
                           "frozen_weights": int(c["weights"].size), "frozen_biases": int(c["biases"].size)}
                          for c in self.circuits],

@@ -12,6 +12,9 @@ recurrent_motors: false  # motors -> motors from the previous step,
 input_to_motors: false  # sensors -> motors beside the hidden layer,
 hidden_bias: true  # and a bias per layer
 motor_bias: true
+plasticity: none  # hebbian: the sensor -> hidden and hidden -> motor weights learn during a trial
+hebbian_rule: abcd  # hebb | oja | abcd (evolved coefficients A-D), with an evolved learning rate per layer
+max_learning_rate: 0.1
 frozen: {}
 circuits: []  # hand-set sub-networks: {sensor: <tag>, actuator: <tag>, weights, biases}
 clamp: null
