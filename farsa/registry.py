@@ -73,3 +73,22 @@ def lookup(kind: str, name: str) -> type:
             f"unknown {kind} '{name}'{closest(name, _components[kind])}; "
             f"available: {', '.join(available(kind)) or 'none'}"
         ) from None
+
+
+def listing() -> str:
+    """Every registered component, kind by kind, with the start of its docstring."""
+    lines = []
+    for kind in KINDS:
+        lines.append(f"{kind}:")
+        for name in available(kind):
+            cls = _components[kind][name]
+            doc = (cls.__doc__ or importlib.import_module(cls.__module__).__doc__ or "").strip()
+            paragraph = " ".join(doc.split("\n\n")[0].split())
+            lines.append(f"  {name:<18} {paragraph[:100] + '...' if len(paragraph) > 100 else paragraph}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # components register into farsa.registry, not into this __main__ copy
+    from farsa import registry
+
+    print(registry.listing())

@@ -53,3 +53,12 @@ def test_a_broken_plugin_is_named_in_one_line_by_the_cli(tmp_path):
     assert out.stderr.count("\n") == 1 and out.stderr.startswith("farsa: error: plugin entry point 'demo = farsa_plugin_demo'")
     assert "ImportError: missing dependency xyz" in out.stderr and "uninstall" in out.stderr
     assert not (tmp_path / "outputs").exists()  # nothing ran, nothing was made
+
+
+def test_python_m_farsa_registry_lists_every_component_by_kind():
+    out = subprocess.run([sys.executable, "-m", "farsa.registry"], capture_output=True, text=True, check=True).stdout
+    for kind in registry.KINDS:
+        assert f"{kind}:" in out
+        for name in registry.available(kind):
+            assert f"  {name} " in out, (kind, name)
+    assert "winner_take_all" in out and "openai_es" in out and "rbf" in out
