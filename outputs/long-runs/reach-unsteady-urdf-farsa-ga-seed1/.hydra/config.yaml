@@ -153,7 +153,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 500
+  generations: 1000
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05
@@ -164,3 +164,5 @@ engine:
   name: kinematic
   threads: 1
   fused: true
+evaluator:
+  name: local

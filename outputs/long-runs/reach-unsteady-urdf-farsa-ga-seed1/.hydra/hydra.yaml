@@ -118,13 +118,12 @@ hydra:
     - +experiment=icub_reach
     - seed=1
     - engine.threads=1
-    - task.joint_ranges={torso_yaw:[-50,50],torso_pitch:[-20,70],l_shoulder_roll:[0,160.8],l_shoulder_yaw:[-37,80],l_shoulder_pitch:[-95.5,10],l_elbow:[15,106]}
-    - algorithm.generations=500
+    - algorithm.generations=1000
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach,algorithm.generations=500,engine.threads=1,resume=true,seed=1,task.joint_ranges={torso_yaw:[-50,50],torso_pitch:[-20,70],l_shoulder_roll:[0,160.8],l_shoulder_yaw:[-37,80],l_shoulder_pitch:[-95.5,10],l_elbow:[15,106]}
+    override_dirname: +experiment=icub_reach,algorithm.generations=1000,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config
@@ -138,7 +137,7 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /var/tmp/farsa-runs/code-e9103f8
+    cwd: /var/tmp/farsa-runs
     config_sources:
     - path: hydra.conf
       schema: pkg
@@ -154,6 +153,7 @@ hydra:
       experiment: icub_reach
       task: reach
       robot: icub
+      evaluator: local
       algorithm: steady_state
       network: layered
       engine: kinematic

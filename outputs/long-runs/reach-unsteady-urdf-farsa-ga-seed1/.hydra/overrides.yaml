@@ -1,6 +1,5 @@
 - +experiment=icub_reach
 - seed=1
 - engine.threads=1
-- task.joint_ranges={torso_yaw:[-50,50],torso_pitch:[-20,70],l_shoulder_roll:[0,160.8],l_shoulder_yaw:[-37,80],l_shoulder_pitch:[-95.5,10],l_elbow:[15,106]}
-- algorithm.generations=500
+- algorithm.generations=1000
 - resume=true

@@ -196,7 +196,10 @@ algorithm:
 engine:
   name: dynamic
   timestep: 0.005
+  substeps: null
   threads: 1
   integrator: implicitfast
   cone: elliptic
   impratio: 10.0
+evaluator:
+  name: local

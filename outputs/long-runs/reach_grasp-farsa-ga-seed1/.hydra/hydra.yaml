@@ -137,7 +137,7 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /var/tmp/farsa-runs/code-e9103f8
+    cwd: /var/tmp/farsa-runs
     config_sources:
     - path: hydra.conf
       schema: pkg
@@ -153,6 +153,7 @@ hydra:
       experiment: icub_reach_grasp
       task: reach_grasp
       robot: icub
+      evaluator: local
       algorithm: steady_state
       network: layered
       engine: dynamic
