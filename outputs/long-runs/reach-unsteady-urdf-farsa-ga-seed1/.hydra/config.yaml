@@ -153,7 +153,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 1000
+  generations: 1750
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05

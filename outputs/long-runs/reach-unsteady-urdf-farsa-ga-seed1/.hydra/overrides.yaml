@@ -1,5 +1,5 @@
 - +experiment=icub_reach
 - seed=1
 - engine.threads=1
-- algorithm.generations=1000
+- algorithm.generations=1750
 - resume=true
