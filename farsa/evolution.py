@@ -140,10 +140,16 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
 def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int, generation: int, runlog, replays=None):
     """One generation: (the algorithm's next state, the next curriculum, the generation's record)."""
     started = time.perf_counter()
-    params, state = algorithm.ask(state)
     trials = experiment.training_trials(trial_rng(seed, generation), curriculum)
+    if algorithm.supervised:  # it learns from the task's teacher on this generation's trials first
+        inputs, targets = experiment.demonstrations(trials, curriculum)
+        state = algorithm.learn(state, experiment.network, inputs, targets)
+    params, state = algorithm.ask(state)
     fitness, per_trial, details = experiment.evaluate(params, trials, curriculum=curriculum)
-    state = algorithm.tell(state, fitness)
+    if algorithm.multi_objective:
+        state = algorithm.tell(state, fitness, experiment.task.objectives(per_trial, details))
+    else:
+        state = algorithm.tell(state, fitness)
     wall_s = time.perf_counter() - started
     if replays is not None:  # at the generation's curriculum: the replay scores as the generation did
         replays.after_tell(generation, state["best_params"], state["best_fitness"], trials, curriculum)
@@ -163,9 +169,12 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
     best = {"generation": generation, "fitness": state["best_fitness"], "genome": np.asarray(state["best_params"]).tolist(),
             "trials": {"fitness": per_trial[champion].round(6).tolist()}
             | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()}}
+    front = algorithm.front(state)
     if runlog:
         runlog.write("/farsa/generation", stats)
         runlog.write("/farsa/best", best)
+        if front is not None:
+            runlog.write("/farsa/front", front | {"generation": generation})
         runlog.flush()
     return state, curriculum, stats, best
 

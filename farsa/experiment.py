@@ -55,6 +55,9 @@ class Experiment:
         self.num_parameters = self.network.num_parameters * self.team.networks
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
         self.algorithm_cls.validate(self.algorithm_cfg)
+        if self.algorithm_cls.supervised:  # a network backprop cannot train fails here, before any simulation
+            self.network.squared_error_gradient(np.zeros(self.network.num_parameters), np.zeros((1, self.network.n_in)),
+                                                np.zeros((1, self.network.n_out)))
         # where evaluations run; a run logged before evaluators existed ran here
         evaluator_cls, evaluator_cfg = component_config("evaluator", cfg.get("evaluator") or {"name": "local"}, "evaluator")
         self.evaluator = evaluator_cls(evaluator_cfg)
@@ -149,6 +152,25 @@ class Experiment:
         fitness, _, details = self.evaluate(np.atleast_2d(params)[:1], trials, curriculum=curriculum)
         report = self.task.report({k: v[0] for k, v in details.items()})
         return {"fitness": float(fitness[0]), "wall_s": round(time.perf_counter() - started, 3)} | report
+
+    def demonstrations(self, trials: dict, curriculum: dict | None = None):
+        """What the task's teacher (Task.scripted_controller) commands at every step of every trial
+        as it drives them: (inputs (N, n_in), targets (N, n_out)), for algorithm=backprop."""
+        teacher = self.task.scripted_controller(self, trials)
+        if teacher is None:
+            raise FarsaError(f"task={self.task.name} has no teacher for algorithm=backprop (Task.scripted_controller)")
+        if self.team.networks != 1:
+            raise FarsaError(f"algorithm=backprop trains one network; task={self.task.name} evolves {self.team.networks}")
+        inputs, targets = [], []
+
+        def controller(step, sensed):
+            taught = teacher(step, sensed)
+            inputs.append(sensed.copy())
+            targets.append(np.array(taught, dtype=float))
+            return taught
+
+        self.evaluate(None, trials, controller=controller, curriculum=curriculum)
+        return np.concatenate(inputs), np.concatenate(targets)
 
     def exact(self) -> "Experiment":
         """This experiment, or, where its engine is not bitwise deterministic, the same one on

@@ -382,6 +382,12 @@ class Network(Component, abc.ABC):
         """Every neuron a lesion or clamp can name."""
         return []
 
+    def squared_error_gradient(self, genome: np.ndarray, inputs: np.ndarray, targets: np.ndarray) -> tuple[float, np.ndarray]:
+        """For algorithm=backprop: the squared error of one genome's motors against targets (N, n_out),
+        summed over the motors and averaged over N rows of inputs (N, n_in) taken one by one, and its
+        gradient (num_parameters,)."""
+        raise FarsaError(f"algorithm=backprop cannot train network={self.name}: it has no gradient; use network=layered")
+
     def set_clamp(self, clamp: dict) -> None:
         """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
         if clamp:
@@ -474,6 +480,11 @@ class Task(WorldPart, abc.ABC):
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         """Per-simulation fitness (B,) and details (each (B,))."""
 
+    def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
+        """Per-individual objectives (P,), each maximised, for a multi-objective algorithm (nsga2),
+        from a generation's per_trial fitness and details (each (P, T)); by default the fitness alone."""
+        return {"fitness": per_trial.sum(axis=1)}
+
     @abc.abstractmethod
     def report(self, details: dict) -> dict:
         """The post-evaluation figures from one individual's details (each (T,)); has `headline`."""
@@ -509,6 +520,8 @@ class Algorithm(Component, abc.ABC):
     """
 
     Config = AlgorithmConfig
+    multi_objective = False  # True: tell also takes the task's objectives (Task.objectives)
+    supervised = False  # True: `learn` from the task's teacher before each ask (algorithm=backprop)
 
     def __init__(self, cfg, num_parameters: int):
         super().__init__(cfg)
@@ -539,6 +552,10 @@ class Algorithm(Component, abc.ABC):
     def candidates(self, state: dict) -> np.ndarray:
         """(K, n) parameters worth re-testing at the end of a run; the last best by default."""
         return np.asarray(state["best_params"])[None]
+
+    def front(self, state: dict) -> dict | None:
+        """A multi-objective state's Pareto front for the run log ({"objectives", "front"}), or None."""
+        return None
 
     def describe(self) -> dict:
         return {"name": self.name, "generations": self.cfg.generations}

@@ -5,6 +5,7 @@
 - attachment `model.xml`, the compiled world;
 - `/farsa/generation`: one message per generation (fitness stats, curriculum state);
 - `/farsa/best`: the best genome of each generation;
+- `/farsa/front`: a multi-objective run's Pareto front per generation (its objectives' names and values);
 - `/farsa/selection`: the end-of-run candidates' scores on one fixed set of trials (farsa/selection.py);
 - `/farsa/post_evaluation`: post-evaluation results of the selected genome.
 
@@ -42,6 +43,12 @@ TOPICS = {
         "required": ["generation", "fitness", "genome"],
         "properties": {"genome": {"type": "array", "items": {"type": "number"}}},
     },
+    "/farsa/front": {
+        "type": "object",
+        "required": ["generation", "objectives", "front"],
+        "properties": {"objectives": {"type": "array", "items": {"type": "string"}},
+                       "front": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}},
+    },
     "/farsa/selection": {
         "type": "object",
         "required": ["trials", "winner", "winner_source", "candidates"],
@@ -50,7 +57,7 @@ TOPICS = {
     "/farsa/post_evaluation": {"type": "object"},
 }
 
-PACKAGES = ("farsa", "mujoco", "dm-control", "hydra-core", "omegaconf", "numpy", "mcap", "icub-models", "cma")
+PACKAGES = ("farsa", "mujoco", "dm-control", "hydra-core", "omegaconf", "numpy", "mcap", "icub-models", "cma", "pymoo")
 
 
 def versions() -> dict[str, str]:

@@ -90,6 +90,11 @@ class RunRecord:
         return self._by_generation("/farsa/best")
 
     @property
+    def fronts(self) -> list[dict]:
+        """The /farsa/front records of a multi-objective run, one per generation: objectives, front."""
+        return self._by_generation("/farsa/front")
+
+    @property
     def start_ns(self) -> int:
         """When the run first started (ns since the epoch): the zero of its replays' clocks."""
         start = self.metadata.get("farsa.run", {}).get("start_ns")

@@ -246,6 +246,13 @@ def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_
     def fitness(params):
         return -np.square(params - target).sum(axis=1)
 
+    class Quadratic:  # a supervised algorithm's network: the same bowl, as an error and its gradient
+        @staticmethod
+        def squared_error_gradient(genome, inputs, targets):
+            return float(np.square(genome - target).sum()), 2.0 * (genome - target)
+
+    pairs = np.zeros((600, 1)), np.zeros((600, 1))  # rows to batch over (the bowl ignores them)
+
     def run(resume_every: int | None):
         algorithm = cls(cfg, 10)
         state = algorithm.init(np.random.SeedSequence(5))
@@ -254,6 +261,8 @@ def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_
             if resume_every and generation % resume_every == 0:  # a fresh process: only the checkpoint survives
                 checkpoint.save(tmp_path, {"algorithm": state})
                 algorithm, state = cls(cfg, 10), checkpoint.load(tmp_path)["algorithm"]
+            if cls.supervised:
+                state = algorithm.learn(state, Quadratic, *pairs)
             params, state = algorithm.ask(state)
             assert params.ndim == 2 and params.shape[1] == 10
             assert np.all(np.abs(params) <= cfg.weight_range)

@@ -1,5 +1,9 @@
 """Algorithms and the evolution loop."""
 
+import json
+import subprocess
+import sys
+
 import numba
 import numpy as np
 import pytest
@@ -63,7 +67,7 @@ def test_offspring_that_beat_parents_replace_the_worst_parents():
     assert told["best_fitness"] == 10 and "offspring" not in told
 
 
-@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes", "generational", "xnes", "openai_es"])
+@pytest.mark.parametrize("algorithm", ["steady_state", "cmaes", "generational", "xnes", "openai_es", "nsga2"])
 def test_same_seed_same_fitness(algorithm):
     overrides = QUICK + [f"algorithm={algorithm}", "algorithm.generations=2", "seed=7"]
     first = farsa.compile(farsa.compose(overrides)).evolve(post_evaluate=False)
@@ -124,7 +128,7 @@ def test_short_evolution_raises_best_fitness(algorithm, generations, gain, mean_
     assert np.mean(mean[-3:]) > mean_gain * mean[0]
 
 
-@pytest.mark.parametrize("algorithm", ["xnes", "openai_es"])
+@pytest.mark.parametrize("algorithm", ["xnes", "openai_es", "nsga2"])
 def test_the_evolution_strategies_improve_in_the_issues_budget(algorithm):
     """20 generations on 20 targets: the training fitness rises (xNES evaluates 15 a generation, so
     300 in all; a post-evaluated gain needs more than that)."""
@@ -221,3 +225,71 @@ def test_separable_cmaes_keeps_a_diagonal_covariance_and_resumes_bit_for_bit(tmp
     _, _, resumed = run(3)
     for a, b in zip(whole, resumed):
         np.testing.assert_array_equal(a, b)
+
+
+def test_nsga2_keeps_a_spread_non_dominated_front_of_two_conflicting_objectives():
+    """Maximise -x0^2 and -(x0 - 2)^2: the Pareto set is x0 in [0, 2], every trade-off between them."""
+    from farsa.components.algorithms.nsga2 import Nsga2, Nsga2Config
+
+    nsga2 = Nsga2(Nsga2Config(population=20, generations=40), 3)
+    state = nsga2.init(np.random.SeedSequence(3))
+    for _ in range(40):
+        x, state = nsga2.ask(state)
+        a, b = -x[:, 0] ** 2, -(x[:, 0] - 2) ** 2
+        state = nsga2.tell(state, a + b, {"left": a, "right": b})
+    front = nsga2.front(state)
+    assert front["objectives"] == ["left", "right"]
+    values = np.array(front["front"])
+    # no member of the front is dominated by another, and it spans the trade-off
+    for v in values:
+        assert not np.any(np.all(values >= v, axis=1) & np.any(values > v, axis=1))
+    x0 = nsga2.candidates(state)[:, 0]
+    assert len(x0) == len(values) >= 10 and np.all((x0 > -0.1) & (x0 < 2.1)) and np.ptp(x0) > 1.5
+    np.testing.assert_allclose(values[:, 0], -x0 ** 2, rtol=1e-5, atol=1e-6)
+
+
+def test_nsga2_evolves_the_grasp_over_its_six_fitness_terms_and_logs_each_front(tmp_path):
+    from farsa.analysis import open_run
+
+    overrides = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=40", "algorithm=nsga2", "algorithm.population=6",
+                 "algorithm.generations=2", "engine.threads=1"]
+    experiment = farsa.compile(farsa.compose(overrides))
+    experiment.evolve(run_dir=tmp_path, post_evaluate=False)
+    fronts = open_run(tmp_path).fronts
+    assert [f["generation"] for f in fronts] == [0, 1]
+    assert fronts[-1]["objectives"] == ["D", "T", "O", "C", "Q", "G"]
+    assert all(len(v) == 6 and all(0.0 <= x <= 1.0 for x in v) for v in fronts[-1]["front"])
+    # `python -m farsa.analysis fitness` draws each pair of objectives' fronts beside the curves
+    done = subprocess.run([sys.executable, "-m", "farsa.analysis", "fitness", str(tmp_path)], capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    panels = json.loads((tmp_path / "analysis" / "fitness-front.json").read_text())
+    assert len(panels) == 15 and panels[0]["xlabel"] == "D" and panels[0]["ylabel"] == "T"
+    assert [len(points) for points in panels[0]["points"]] == [len(f["front"]) for f in fronts]
+    np.testing.assert_allclose(panels[-1]["points"][-1], np.array(fronts[-1]["front"])[:, [4, 5]])
+
+
+
+# -- supervised learning ------------------------------------------------------------------
+REACH = ["+robot=icub", "+task=reach", "engine.threads=1"]
+
+
+def test_the_jacobian_transpose_teacher_reaches_every_target_it_is_given():
+    experiment = farsa.compile(farsa.compose(REACH))
+    trials = {"targets": experiment.task.reachable_targets[::8]}  # 288 of the 2304, across the grid
+    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials))
+    assert np.mean(details["distance"][0] < 0.05) >= 0.99
+
+
+def test_backprop_learns_the_teachers_reach_from_its_demonstrations():
+    experiment = farsa.compile(farsa.compose(REACH + ["task.trials=40", "algorithm=backprop", "algorithm.generations=12"]))
+    inputs, targets = experiment.demonstrations(experiment.training_trials(np.random.default_rng(0)))
+    assert inputs.shape[1] == 3 and targets.shape[1] == 6 and len(inputs) == 40 * experiment.task.trial_steps
+    result = experiment.evolve(post_evaluate=False)
+    losses = [g["loss"] for g in result["history"]]
+    assert losses[-1] < 0.5 * losses[0]
+    trials = {"targets": experiment.task.reachable_targets[::8]}
+    before = farsa.compile(farsa.compose(REACH + ["algorithm=backprop", "algorithm.generations=1"])).make_algorithm()
+    untrained = before.init(np.random.SeedSequence((farsa.compose(REACH).seed,)))["params"]
+    reached = [np.mean(experiment.evaluate(p, trials)[2]["distance"][0] < 0.05) for p in (untrained, result["best_params"])]
+    assert reached[0] < 0.1 and reached[1] > 0.8  # measured: 1 % and 95 %

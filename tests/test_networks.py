@@ -1,8 +1,9 @@
-"""The RBF network: what a unit answers, what is evolved, and its lesions and clamps."""
+"""The networks beyond the classic layered one: RBF, Evonet's options, Hebbian plasticity, backprop's gradient."""
 
 import numpy as np
 import pytest
 
+from farsa.components.networks.layered import Layered, LayeredConfig
 from farsa.components.networks.rbf import Rbf, RbfConfig
 from farsa.errors import FarsaError
 
@@ -132,3 +133,29 @@ def test_a_plastic_network_is_evolvable_and_says_so():
     assert network.describe()["plasticity"] == "hebbian (abcd) on hidden, out"
     network.load(np.zeros((1, network.num_parameters)), 1)
     assert network.kernel() is None
+
+
+# -- backprop's gradient -------------------------------------------------------------------
+def test_the_layered_networks_squared_error_gradient_is_its_steps_and_matches_finite_differences():
+    network = Layered(LayeredConfig(hidden=4, frozen={"b_out[1]": 0.3}), ["s:a", "s:b", "s:c"], ["m:x", "m:y"])
+    rng = np.random.default_rng(2)
+    genome = rng.uniform(-2, 2, network.num_parameters)
+    inputs, targets = rng.random((7, 3)), rng.random((7, 2))
+    network.load(genome[None], 7)
+    motors = network.step(inputs)  # the network's own step: one row per pair, no state between them
+    loss, gradient = network.squared_error_gradient(genome, inputs, targets)
+    assert loss == pytest.approx(np.square(motors - targets).sum(axis=1).mean(), rel=1e-12)
+    assert gradient.shape == (network.num_parameters,)  # the frozen bias has none
+    h = 1e-6
+    numeric = [(network.squared_error_gradient(genome + h * e, inputs, targets)[0]
+                - network.squared_error_gradient(genome - h * e, inputs, targets)[0]) / (2 * h)
+               for e in np.eye(network.num_parameters)]
+    np.testing.assert_allclose(gradient, numeric, rtol=1e-5, atol=1e-9)
+
+
+@pytest.mark.parametrize("option, message", [({"neuron": "leaky_integrator"}, "network.neuron=leaky_integrator"),
+                                             ({"recurrent_hidden": True}, "Evonet options")])
+def test_backprop_refuses_a_network_with_state_by_name(option, message):
+    network = Layered(LayeredConfig(hidden=2, **option), ["s:a"], ["m:x"])
+    with pytest.raises(FarsaError, match=message):
+        network.squared_error_gradient(np.zeros(network.num_parameters), np.zeros((1, 1)), np.zeros((1, 1)))

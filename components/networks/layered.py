@@ -242,6 +242,42 @@ class Layered(NeuronClamps, Network):
     def hidden_state(self, row: int) -> np.ndarray:
         return np.array(self.hidden[row // self.T, row % self.T], dtype=float) if self.n_hidden else np.zeros(0)
 
+    def squared_error_gradient(self, genome: np.ndarray, inputs: np.ndarray, targets: np.ndarray) -> tuple[float, np.ndarray]:
+        """Backpropagation through the classic feed-forward network: logistic hidden and motor layers.
+
+        The error is summed over the motors and averaged over the rows. Rows are independent (no
+        state carries over); a circuit's motors are not trained, and frozen parameters get no gradient."""
+        if self.cfg.neuron != "logistic" or self.extended:
+            raise FarsaError(f"algorithm=backprop trains a feed-forward network of logistic neurons; this one has "
+                             f"network.neuron={self.cfg.neuron}" + (" and Evonet options or plasticity" if self.extended else "")
+                             + ": set network.neuron=logistic and leave the options at their defaults")
+        full = self.full_parameters(genome)
+
+        def block(name):
+            return parameter_blocks.view(full, self.blocks, name)[0]
+
+        x, t = inputs[:, self.evolved_in], targets[:, self.evolved_out]
+        gradient = np.zeros(self.num_total)
+
+        def put(name, value):
+            gradient[self.blocks[name][0]] = value.ravel()
+
+        if self.n_hidden:
+            hidden = logistic(x @ block("w_in_hidden") + block("b_hidden"))
+            feeding, w_out = hidden, block("w_hidden_out")
+        else:
+            feeding, w_out = x, block("w_in_out")
+        motors = logistic(feeding @ w_out + block("b_out"))
+        error = motors - t
+        delta_out = 2.0 * error * motors * (1.0 - motors) / len(error)  # d(error)/d(net_out)
+        put("w_hidden_out" if self.n_hidden else "w_in_out", feeding.T @ delta_out)
+        put("b_out", delta_out.sum(axis=0))
+        if self.n_hidden:
+            delta_hidden = (delta_out @ w_out.T) * hidden * (1.0 - hidden)
+            put("w_in_hidden", x.T @ delta_hidden)
+            put("b_hidden", delta_hidden.sum(axis=0))
+        return float(np.square(error).sum(axis=1).mean()), gradient[self.free]
+
     def describe(self) -> dict:
         return {
             "name": self.name,

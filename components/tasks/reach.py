@@ -239,6 +239,19 @@ class Reach(Task):
             return {"threshold_m": 0.0 if threshold < rule.zero_below else float(threshold)}
         return curriculum
 
+    def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
+        """The mean trial fitness (eq. 2) and the worst trial's distance, negated (an unstable trial: 1 m)."""
+        distance = np.where(details["unstable"], 1.0, np.nan_to_num(details["distance"], nan=1.0))
+        return {"fitness": per_trial.mean(axis=1), "worst_distance": -distance.max(axis=1)}
+
+    def scripted_controller(self, experiment, trials: dict):
+        """The Jacobian-transpose servo (unsteady encoding): the backprop teacher and a check that
+        every target is reachable through the same actuators."""
+        if self.cfg.encoding != "unsteady":
+            raise FarsaError(f"the reach task's scripted controller drives joint velocities: task.encoding=unsteady, "
+                             f"not {self.cfg.encoding}")
+        return jacobian_transpose_servo(experiment, self.hand_site, self.target_mocap)
+
     headline = "reached_percent"
 
     def report(self, details: dict) -> dict:
@@ -276,3 +289,29 @@ def _still_running_one(b, qpos, step, args):  # pragma: no cover - compiled
         previous[b, j] = qpos[b, settle_qpos[j]]
     still_for[b] = still_for[b] + 1 if moved < limit else 0
     return still_for[b] < settle_steps
+
+
+def jacobian_transpose_servo(experiment, site: int, mocap: int, gain: float = 30.0):
+    """A controller for Experiment.evaluate: each joint's speed gain * J^T (target - palm) (rad/s),
+    J the palm's position Jacobian in the driven joints, as joint_velocity commands in [0, 1].
+    It reads each simulation's state from experiment.simulation (the batch being stepped)."""
+    model = experiment.model
+    data = mujoco.MjData(model)
+    actuator = experiment.actuators[0]
+    dofs = [model.joint(experiment.qualified(j)).dofadr[0] for j in actuator.cfg.joints]
+    top_speed = np.radians(actuator.cfg.max_speed)
+    jacobian = np.zeros((3, model.nv))
+
+    def controller(step, inputs):
+        sim = experiment.simulation
+        error = sim.mocap_pos[:, mocap] - sim.site_xpos[:, site]
+        speeds = np.empty((sim.nsim, len(dofs)))
+        for b in range(sim.nsim):
+            data.qpos[:] = sim.qpos[b]
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_comPos(model, data)
+            mujoco.mj_jacSite(model, data, jacobian, None, site)
+            speeds[b] = gain * jacobian[:, dofs].T @ error[b]
+        return np.clip(0.5 + 0.5 * speeds / top_speed, 0.0, 1.0)
+
+    return controller

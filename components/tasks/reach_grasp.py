@@ -210,6 +210,11 @@ class ReachGrasp(Task):
         best_rate = float(details["success"].mean(axis=1).max())
         return self._level(level + 1) if best_rate >= self.cfg.curriculum.advance_at[level] - 1e-9 else curriculum
 
+    def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
+        """Eq. 4's six terms, each a mean over the trials (an unstable trial scores 0 in each)."""
+        stable = ~details["unstable"]
+        return {k: np.where(stable, np.nan_to_num(details[k]), 0.0).mean(axis=1) for k in COMPONENTS}
+
     headline = "success_rate"
 
     def report(self, details: dict) -> dict:

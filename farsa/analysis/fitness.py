@@ -3,7 +3,9 @@
 FARSA's statistics viewer: runs that differ only by seed form one condition, drawn as
 the mean of their per-generation best with a band of one standard deviation, and the
 mean of their population means dashed. A single run shows its own curves. Conditions
-are named by the overrides that differ between them.
+are named by the overrides that differ between them. A multi-objective run (algorithm=nsga2)
+also gets its Pareto fronts drawn, objective against objective, at four generations
+(`fitness-front.png` beside `fitness.png`).
 """
 
 from __future__ import annotations
@@ -50,4 +52,34 @@ def run(args) -> list:
     ax.set_title(f"fitness, {sum(map(len, groups.values()))} run(s)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1 if len(groups) > 2 else 2)
-    return [save(fig, output_path(args.out, where, "fitness.png"))]
+    path = output_path(args.out, where, "fitness.png")
+    written = [save(fig, path)]
+    fronts = [r for r in runs if r.fronts]
+    if fronts:
+        written.append(save(front_figure(fronts[0].fronts), path.with_name(f"{path.stem}-front.png")))
+    return written
+
+
+def front_figure(fronts: list[dict]):
+    """Every pair of objectives: the front at the first, two middle and the last logged generation."""
+    names = fronts[0]["objectives"]
+    pairs = [(i, j) for i in range(len(names)) for j in range(i + 1, len(names))] or [(0, 0)]
+    cols = min(3, len(pairs))
+    rows = -(-len(pairs) // cols)
+    fig, axes = figure(rows, cols, size=(3.6 * cols, 3.2 * rows))
+    shown = sorted({0, len(fronts) // 3, 2 * len(fronts) // 3, len(fronts) - 1})
+    for k, (i, j) in enumerate(pairs):
+        ax = axes[k // cols, k % cols]
+        for n, index in enumerate(shown):
+            values = np.asarray(fronts[index]["front"], dtype=float)
+            ax.scatter(values[:, i], values[:, j], s=12, color=f"C{n}", label=f"generation {fronts[index]['generation'] + 1}")
+        ax.set_xlabel(names[i])
+        ax.set_ylabel(names[j])
+        ax.set_title(f"{names[i]} vs {names[j]}")
+        ax.grid(alpha=0.3)
+    for k in range(len(pairs), rows * cols):
+        axes[k // cols, k % cols].axis("off")
+    axes[0, 0].legend(fontsize=7)
+    last = fronts[-1]
+    print(f"Pareto front at generation {last['generation'] + 1}: {len(last['front'])} individuals over {', '.join(names)}")
+    return fig
