@@ -70,7 +70,7 @@ KILLED = {
 
 
 # every other algorithm, its state checkpointed as it is: slow checks
-SLOW_KILLED = ("generational", "xnes", "openai_es", "nsga2")
+SLOW_KILLED = ("generational", "xnes", "openai_es", "nsga2", "backprop")
 KILLED |= {f"{name}-kinematic": (RUN + [f"algorithm={name}"], 7) for name in SLOW_KILLED}
 
 
