@@ -140,42 +140,20 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
 
 
 def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
-    from .config import resolved_yaml
     from .evolution import summary
-    from .rerun import neuron_clamp, rebuild
-    from .runlog import RunLog
+    from .rerun import neuron_clamp, select_and_post_evaluate, write_test_log
     from .runread import RunRecord
 
     if not cfg.test.run:
         raise FarsaError("action=test needs test.run=<run dir of an earlier run>")
     record = RunRecord(cfg.test.run)
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
-    experiment = rebuild(record, engine=cfg.test.engine, clamp=clamp)
-    chosen, picked, curriculum = _selected(cfg, experiment, record)
-    report = experiment.post_evaluate(chosen, curriculum=curriculum)
+    report, picked, experiment = select_and_post_evaluate(cfg, record, engine=cfg.test.engine, clamp=clamp)
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
     print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
-    runlog = RunLog(run_dir / "run.mcap", resolved_yaml(experiment.cfg), changes)
-    try:
-        runlog.write("/farsa/selection", picked)
-        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp,
-                                                         "selected": picked["winner_source"]})
-    finally:
-        runlog.finish()
+    write_test_log(run_dir, experiment, changes, record, report, picked, clamp)
     return 0
-
-
-def _selected(cfg: DictConfig, experiment, record) -> tuple:
-    """(winner, /farsa/selection record, curriculum): a logged run's candidates (its checkpoint's
-    population and its champions) re-tested, as at the end of a run."""
-    from . import checkpoint, selection
-
-    stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
-    state = stored["algorithm"] if stored else {}
-    curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
-    found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
-    return (*selection.select(experiment, found, curriculum), curriculum)
 
 
 def format_graph(graph: dict) -> str:

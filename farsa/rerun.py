@@ -82,3 +82,36 @@ def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, ex
     trials, curriculum = generation_trials(run, experiment, generation)
     return record_trial(experiment, run.best_genome(generation), trials, trial, curriculum=curriculum,
                         info={"generation": generation, "source": str(run.dir)})
+
+
+def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None):
+    """action=test's figures: the run's candidates (its checkpoint's population and its champions,
+    as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated.
+    Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
+    from . import checkpoint, selection
+
+    experiment = rebuild(record, engine=engine, clamp=clamp)
+    stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
+    state = stored["algorithm"] if stored else {}
+    curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
+    found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
+    chosen, picked = selection.select(experiment, found, curriculum)
+    return experiment.post_evaluate(chosen, curriculum=curriculum) | {"genome": [float(x) for x in chosen]}, picked, experiment
+
+
+def write_test_log(run_dir, experiment, changes: list[str], record: RunRecord, report: dict, picked: dict | None,
+                   clamp: dict) -> None:
+    """A test's run log, as action=test writes it: <run_dir>/run.mcap with its selection and post-evaluation."""
+    import pathlib
+
+    from .config import resolved_yaml
+    from .runlog import RunLog
+
+    runlog = RunLog(pathlib.Path(run_dir) / "run.mcap", resolved_yaml(experiment.cfg), changes)
+    try:
+        if picked is not None:
+            runlog.write("/farsa/selection", picked)
+        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp,
+                                                         "selected": picked["winner_source"] if picked else "workbench"})
+    finally:
+        runlog.finish()

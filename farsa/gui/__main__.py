@@ -1,0 +1,74 @@
+"""`python -m farsa.gui RUN [--port P] [--host H] [--no-browser]`: the workbench in the browser.
+
+It listens on 127.0.0.1 (from another machine: `ssh -L 8080:127.0.0.1:8080 HOST`, then open
+http://127.0.0.1:8080). Another address only with --host, and a warning: whoever reaches the
+port can drive the app. Nothing the page sends is run as code or used as a path.
+"""
+
+from __future__ import annotations
+
+import argparse
+import socket
+import sys
+import time
+import webbrowser
+
+from ..errors import FarsaError
+
+
+def _port_free(host: str, port: int) -> bool:
+    with socket.socket() as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # a port only in TIME_WAIT is free, as the server sees it
+        try:
+            probe.bind((host, port))
+        except OSError:
+            return False
+    return True
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m farsa.gui", description=__doc__.splitlines()[0])
+    parser.add_argument("run", help="a run dir made by python -m farsa")
+    parser.add_argument("--port", type=int, default=8080)
+    parser.add_argument("--host", default="127.0.0.1", help="the address to listen on (default: this machine only)")
+    parser.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    parser.add_argument("--seconds", type=float, default=None, help="stop after this long (tests)")
+    args = parser.parse_args(argv)
+    try:
+        from .. import registry
+
+        registry.load_builtins()
+        if not _port_free(args.host, args.port):
+            raise FarsaError(f"port {args.port} is in use on {args.host}; pick another with --port")
+        if args.host not in ("127.0.0.1", "localhost", "::1"):
+            print(f"farsa.gui: warning: listening on {args.host}: anyone who reaches port {args.port} can drive this app",
+                  file=sys.stderr)
+        import viser
+
+        from .app import Workbench
+
+        server = viser.ViserServer(host=args.host, port=args.port, label="farsa workbench", verbose=False)
+        try:
+            Workbench(args.run, server)
+        except BaseException:
+            server.stop()
+            raise
+    except FarsaError as err:
+        print(f"farsa.gui: error: {err}", file=sys.stderr)
+        return 2
+    url = f"http://{args.host}:{args.port}"
+    print(f"farsa workbench: {url}", flush=True)
+    if not args.no_browser:
+        webbrowser.open(url)
+    started = time.monotonic()
+    try:
+        while args.seconds is None or time.monotonic() - started < args.seconds:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        pass
+    server.stop()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,237 @@
+"""The workbench's page, built with viser (a 3D scene and GUI widgets served to the browser
+over its own WebSocket): pick an individual and a trial, watch it live, lesion and drive
+neurons, follow the run's curves, post-evaluate with the current lesions and clamps."""
+
+from __future__ import annotations
+
+import datetime
+import pathlib
+import threading
+import time
+
+import numpy as np
+
+from ..errors import FarsaError
+from ..rerun import generation_trials, rebuild, select_and_post_evaluate, write_test_log
+from ..runread import RunRecord, log_parts
+from . import network_view
+from .live import LiveTrial
+from .scene import Scene
+
+RESULT = "the run's result (as action=test selects it)"
+MODES = ("free", "lesion", "drive")
+
+
+class Workbench:
+    def __init__(self, run_dir, server):
+        self.run_dir = pathlib.Path(run_dir)
+        self.record = RunRecord(self.run_dir)
+        if not self.record.best:
+            raise FarsaError(f"{self.record.path} has no generation yet: nothing to watch")
+        self.experiment = rebuild(self.record)
+        self.server, self.network = server, self.experiment.network
+        self.clamp: dict[str, float] = {}
+        self.live: LiveTrial | None = None
+        self.last_drawn = 0.0
+        self.trace: list[np.ndarray] = []
+        self.scene = Scene(server, self.experiment.model)
+        self._build_gui()
+        self.load()
+        threading.Thread(target=self._follow_the_run, daemon=True).start()
+
+    # -- what can be watched --------------------------------------------------------------
+    def individuals(self) -> dict[str, tuple]:
+        """label -> (genome or None for the run's result, generation or None)."""
+        found = {f"generation {b['generation']} champion (fitness {b['fitness']:.4g})": (np.array(b["genome"]), b["generation"])
+                 for b in reversed(self.record.best)}
+        return {RESULT: (None, None)} | found
+
+    def _trials_of(self, generation, trial_set: str) -> tuple[dict, dict]:
+        if trial_set == "post-evaluation trials" or generation is None:
+            return self.experiment.task.post_evaluation_trials(), self.experiment.task.initial_curriculum()
+        return generation_trials(self.record, self.experiment, generation)
+
+    def chosen(self) -> tuple[np.ndarray, int | None]:
+        genome, generation = self.individuals()[self.pick.value]
+        if genome is None:  # the post-evaluated genome, as the run (or action=test) logged it
+            logged = self.record.post_evaluation
+            genome = np.array(logged["genome"]) if logged and "genome" in logged else self.record.best_genome()
+        return genome, generation
+
+    # -- the page --------------------------------------------------------------------------
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        gui.configure_theme(control_width="large", show_share_button=False)
+        with gui.add_folder("Individual and trial"):
+            self.pick = gui.add_dropdown("individual", tuple(self.individuals()), initial_value=RESULT)
+            self.trial_set = gui.add_dropdown("trials", ("its generation's training trials", "post-evaluation trials"),
+                                              initial_value="post-evaluation trials")
+            self.trial = gui.add_number("trial", initial_value=0, min=0, step=1)
+            gui.add_button("load").on_click(lambda _: self.load())
+        with gui.add_folder("Simulation"):
+            buttons = gui.add_button_group("control", ("play", "pause", "step", "next trial", "restart"))
+            buttons.on_click(lambda event: self._control(event.target.value))
+            self.speed = gui.add_slider("speed (x real time)", min=0.1, max=10.0, step=0.1, initial_value=1.0)
+            self.speed.on_update(lambda _: setattr(self.live, "speed", self.speed.value) if self.live else None)
+            self.status = gui.add_markdown("loading...")
+        with gui.add_folder("Network"):
+            self.drawing = gui.add_html("")
+            self.changes = gui.add_markdown("no lesions or clamps")
+        with gui.add_folder("Lesions and mixer", expand_by_default=False):
+            self.neuron_controls = {}
+            for label in self.network.neuron_labels():
+                mode = gui.add_dropdown(label, MODES, initial_value="free")
+                value = gui.add_slider(f"{label} output", min=0.0, max=1.0, step=0.01, initial_value=0.5)
+                mode.on_update(lambda _, name=label: self._set_neuron(name))
+                value.on_update(lambda _, name=label: self._set_neuron(name))
+                self.neuron_controls[label] = (mode, value)
+        self.monitor_folder, self.monitor = gui.add_folder("Neurons monitor"), None
+        self.curves_folder, self.curves = gui.add_folder("Curves"), None
+        with gui.add_folder("Post-evaluate"):
+            gui.add_button("post-evaluate with these lesions and clamps").on_click(lambda _: self._post_evaluate())
+            self.evaluated = gui.add_markdown("")
+        with gui.add_folder("Configuration", expand_by_default=False):
+            gui.add_markdown(f"```yaml\n{self.record.metadata.get('farsa.config', {}).get('yaml', '')}\n```")
+        self._draw_curves()
+
+    # -- controls --------------------------------------------------------------------------
+    def load(self) -> None:
+        """(Re)start the chosen individual on the chosen trial, paused before its first step."""
+        if self.live is not None:
+            self.live.close()
+        genome, generation = self.chosen()
+        trials, curriculum = self._trials_of(generation, self.trial_set.value)
+        count = len(next(iter(trials.values())))
+        trial = int(self.trial.value) % count
+        self.trial.value = trial
+        self.trace = []
+        self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum, on_frame=self._show)
+        self.live.speed = self.speed.value
+        self.trials_count = count
+
+    def _control(self, action: str) -> None:
+        live = self.live
+        if action == "play":
+            live.play()
+        elif action == "pause":
+            live.pause()
+        elif action == "step":
+            live.step()
+        elif action == "next trial":
+            self.trial.value = (int(self.trial.value) + 1) % self.trials_count
+            self.load()
+        elif action == "restart":
+            self.load()
+
+    def _set_neuron(self, label: str) -> None:
+        mode, value = (control.value for control in self.neuron_controls[label])
+        if mode == "free":
+            self.clamp.pop(label, None)
+        else:
+            self.clamp[label] = 0.0 if mode == "lesion" else float(value)
+        self.network.set_clamp(dict(self.clamp))
+        self.changes.content = self.describe_changes()
+
+    def describe_changes(self) -> str:
+        if not self.clamp:
+            return "no lesions or clamps"
+        lesions = [k for k, v in self.clamp.items() if v == 0.0]
+        drives = {k: v for k, v in self.clamp.items() if v != 0.0}
+        words = ([f"lesioned: {', '.join(lesions)}"] if lesions else []) + \
+                ([f"driven: {', '.join(f'{k} = {v:.2f}' for k, v in drives.items())}"] if drives else [])
+        flags = [f"test.lesion=[{','.join(lesions)}]"] if lesions else []
+        flags += ["'test.clamp={" + ",".join(f"{k}:{v:g}" for k, v in drives.items()) + "}'"] if drives else []
+        cfg = self.record.config
+        command = f"python -m farsa +robot={cfg.robot.name} +task={cfg.task.name} action=test test.run={self.run_dir}"
+        return "; ".join(words) + f"  \non the command line: `{command} {' '.join(flags)}`"
+
+    # -- what the page shows -----------------------------------------------------------------
+    def _show(self, frame) -> None:
+        self.trace.append(np.concatenate([frame.sensors, frame.hidden, frame.motors]))
+        now = time.monotonic()
+        if now - self.last_drawn < 0.05 and not self.live.finished and self.live.playing:
+            return  # the page redraws at most 20 times a second
+        self.last_drawn = now
+        self.scene.update(frame.qpos, frame.mocap_pos)
+        fitness = "n/a" if frame.fitness is None else f"{frame.fitness:.4g}"
+        terms = ", ".join(f"{k} {v:.3g}" for k, v in frame.terms.items())
+        state = "finished" if self.live.finished else "playing" if self.live.playing else "paused"
+        self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
+                               f"trial {int(self.trial.value)}  \nfitness so far: **{fitness}**  \n{terms}  \n"
+                               f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
+        self.drawing.content = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
+        self._draw_monitor()
+
+    def _draw_monitor(self) -> None:
+        import viser.uplot as uplot
+
+        values = np.array(self.trace)
+        labels = [f"sensor.{k}" for k in range(self.network.n_in)] + \
+                 [f"hidden.{j}" for j in range(values.shape[1] - self.network.n_in - self.network.n_out)] + \
+                 [f"motor.{k}" for k in range(self.network.n_out)]
+        data = (np.arange(len(values), dtype=float),) + tuple(values[:, k] for k in range(values.shape[1]))
+        series = (uplot.Series(label="step"),) + tuple(uplot.Series(label=name, stroke=_colour(k), width=1)
+                                                      for k, name in enumerate(labels))
+        if self.monitor is None or len(self.monitor.series) != len(series):
+            if self.monitor is not None:
+                self.monitor.remove()
+            with self.monitor_folder:
+                self.monitor = self.server.gui.add_uplot(data, series, title="neuron outputs", aspect=1.6)
+        else:
+            self.monitor.data = data
+
+    def _draw_curves(self) -> None:
+        import viser.uplot as uplot
+
+        table = self.record.generations
+        data = (table["generation"].to_numpy(float) + 1, table["best"].to_numpy(float), table["mean"].to_numpy(float))
+        if self.curves is None:
+            series = (uplot.Series(label="generation"), uplot.Series(label="best", stroke="#2b6cd4", width=2),
+                      uplot.Series(label="mean", stroke="#888", width=1, dash=(4, 4)))
+            with self.curves_folder:
+                self.curves = self.server.gui.add_uplot(data, series, title="best and mean fitness", aspect=1.6)
+        else:
+            self.curves.data = data
+
+    def _follow_the_run(self) -> None:
+        """Read the log again every few seconds: a run still evolving grows its curves."""
+        seen, sizes = len(self.record.best), None
+        while True:
+            time.sleep(3.0)
+            now = [(p.name, p.stat().st_size) for p in log_parts(self.run_dir)]
+            if now == sizes:
+                continue  # nothing written since the last look
+            sizes = now
+            try:
+                record = RunRecord(self.run_dir)
+            except FarsaError:
+                continue
+            if len(record.best) != seen:
+                seen, self.record = len(record.best), record
+                self._draw_curves()
+                self.pick.options = tuple(self.individuals())
+
+    def _post_evaluate(self) -> None:
+        """Post-evaluate the chosen individual with the current lesions and clamps, logged as action=test logs,
+        under <run>/workbench/<time>/."""
+        self.evaluated.content = "post-evaluating..."
+        genome, generation = self.individuals()[self.pick.value]
+        clamp = dict(self.clamp)
+        if genome is None:
+            report, picked, experiment = select_and_post_evaluate(self.record.config, self.record, clamp=clamp)
+        else:
+            experiment = rebuild(self.record, clamp=clamp)
+            report, picked = experiment.post_evaluate(genome) | {"genome": [float(x) for x in genome]}, None
+        out = self.run_dir / "workbench" / datetime.datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
+        out.mkdir(parents=True, exist_ok=True)
+        changes = [f"test.run={self.run_dir}", f"individual={self.pick.value}"] + ([f"clamp={clamp}"] if clamp else [])
+        write_test_log(out, experiment, changes, self.record, report, picked, clamp)
+        headline = self.experiment.task.headline
+        self.evaluated.content = (f"**{headline} {report[headline]:.4g}**, fitness {report['fitness']:.4g} "
+                                  f"({self.describe_changes().split('  ')[0]}); logged in `{out}`")
+        self.last_report = report
+
+
+def _colour(k: int) -> str:
+    return ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
+            "#17becf"][k % 10]

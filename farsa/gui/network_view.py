@@ -1,0 +1,71 @@
+"""The controller drawn as layers of labelled neurons (SVG): connections blue for positive and
+red for negative weights, as wide as their magnitude; each neuron filled by its output;
+lesioned neurons crossed out, driven ones ringed."""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+
+
+def connections(network) -> list[tuple[str, int, str, int, float]]:
+    """(from layer, index, to layer, index, weight) of the loaded network's first genome."""
+    found = []
+    if getattr(network, "n_hidden", 0) and getattr(network, "w_in_hidden", None) is not None:
+        for i, sensor in enumerate(network.evolved_in):
+            for j in range(network.n_hidden):
+                found.append(("sensor", int(sensor), "hidden", j, float(network.w_in_hidden[0, i, j])))
+        source = [("hidden", j) for j in range(network.n_hidden)]
+    elif getattr(network, "evolved_in", None) is not None:
+        source = [("sensor", int(i)) for i in network.evolved_in]
+    else:
+        return found
+    w_out = getattr(network, "w_out", None)
+    if w_out is not None:
+        for a, (layer, index) in enumerate(source):
+            for b, motor in enumerate(network.evolved_out):
+                found.append((layer, index, "motor", int(motor), float(w_out[0, a, b])))
+    for circuit in getattr(network, "circuits", []):
+        for a, sensor in enumerate(circuit["inputs"]):
+            for b, motor in enumerate(circuit["outputs"]):
+                found.append(("sensor", int(sensor), "motor", int(motor), float(circuit["weights"][a, b])))
+    return found
+
+
+def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, clamp: dict[str, float],
+        width: int = 380) -> str:
+    layers = {"sensor": (list(network.inputs), sensors), "hidden": ([f"hidden.{j}" for j in range(len(hidden))], hidden),
+              "motor": (list(network.outputs), motors)}
+    tallest = max(len(labels) for labels, _ in layers.values())
+    row, height = 22, 22 * max(tallest, 1) + 20
+    columns = {"sensor": 80, "hidden": width // 2, "motor": width - 95}
+    where = {}
+    for layer, (labels, _) in layers.items():
+        top = (height - row * len(labels)) / 2 + row / 2
+        for k in range(len(labels)):
+            where[layer, k] = (columns[layer], top + k * row)
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="9">']
+    weights = connections(network)
+    biggest = max((abs(w) for *_, w in weights), default=1.0) or 1.0
+    for a, i, b, j, w in weights:
+        (x1, y1), (x2, y2) = where[a, i], where[b, j]
+        colour = "#2b6cd4" if w >= 0 else "#d43b2b"
+        parts.append(f'<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}" stroke="{colour}" '
+                     f'stroke-width="{0.3 + 2.7 * abs(w) / biggest:.2f}" opacity="0.55"/>')
+    for layer, (labels, values) in layers.items():
+        for k, label in enumerate(labels):
+            x, y = where[layer, k]
+            value = float(np.clip(values[k], 0.0, 1.0)) if k < len(values) else 0.0
+            shade = int(255 - 200 * value)
+            name = label if layer == "hidden" else f"{layer}.{k}"
+            ring = "#1a9c3a" if name in clamp and clamp[name] != 0.0 else "#222"
+            parts.append(f'<circle cx="{x}" cy="{y}" r="7" fill="rgb(255,{shade},{int(shade * 0.4)})" stroke="{ring}" '
+                         f'stroke-width="{2.5 if name in clamp else 1}"><title>{html.escape(name)}: {value:.3f}</title></circle>')
+            if name in clamp and clamp[name] == 0.0:  # lesioned
+                parts.append(f'<line x1="{x - 8}" y1="{y - 8}" x2="{x + 8}" y2="{y + 8}" stroke="#000" stroke-width="2"/>')
+            text = html.escape((label.split(":")[-1] if layer != "hidden" else label)[-14:])
+            anchor, dx = ("end", -10) if layer == "sensor" else ("start", 10)
+            parts.append(f'<text x="{x + dx}" y="{y + 3}" text-anchor="{anchor}">{text}</text>')
+    parts.append("</svg>")
+    return "".join(parts)

@@ -1,0 +1,97 @@
+"""The compiled MuJoCo world as a viser scene: a frame per body, its visible geoms as meshes
+(trimesh's primitives), a floor grid, lights with shadows; `update` moves the frames to a state."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+# colours that read on the viewer's light background: props stand out from the robot's grey
+TARGET_COLOUR = (230, 40, 40)
+
+
+def _mesh(model: mujoco.MjModel, g: int):
+    """geom g as a trimesh in its body's frame, or None for kinds not drawn (planes are the grid)."""
+    import trimesh
+
+    size, kind = model.geom_size[g], model.geom_type[g]
+    if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+        mesh = trimesh.creation.icosphere(subdivisions=2, radius=size[0])
+    elif kind == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
+        mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+        mesh.apply_scale(size)
+    elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
+        mesh = trimesh.creation.capsule(height=2 * size[1], radius=size[0], count=[12, 12])
+    elif kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+        mesh = trimesh.creation.cylinder(radius=size[0], height=2 * size[1], sections=16)
+    elif kind == mujoco.mjtGeom.mjGEOM_BOX:
+        mesh = trimesh.creation.box(extents=2 * size)
+    elif kind == mujoco.mjtGeom.mjGEOM_MESH:
+        m = model.geom_dataid[g]
+        start, count = model.mesh_vertadr[m], model.mesh_vertnum[m]
+        faces = model.mesh_face[model.mesh_faceadr[m]:model.mesh_faceadr[m] + model.mesh_facenum[m]]
+        mesh = trimesh.Trimesh(model.mesh_vert[start:start + count].copy(), faces.copy(), process=False)
+    else:
+        return None
+    rgba = model.geom_rgba[g]
+    mesh.visual.face_colors = np.tile((np.clip(rgba, 0, 1) * 255).astype(np.uint8), (len(mesh.faces), 1))
+    return mesh
+
+
+class Scene:
+    def __init__(self, server, model: mujoco.MjModel, root: str = "/world"):
+        self.model, self.data, self.root = model, mujoco.MjData(model), root
+        scene = server.scene
+        scene.set_up_direction("+z")
+        mujoco.mj_forward(model, self.data)
+        centre = self.data.xpos[1:].mean(axis=0)
+        reach = float(np.linalg.norm(self.data.xpos[1:] - centre, axis=1).max()) + 0.3
+        floor = self._floor_height()
+        scene.add_grid(f"{root}/floor", width=6 * reach, height=6 * reach, cell_size=0.1, section_size=0.5,
+                       plane_color=(235, 235, 228), plane_opacity=1.0, shadow_opacity=0.3, position=(centre[0], centre[1], floor))
+        server.initial_camera.position = tuple(centre + np.array([2.0, -2.0, 1.3]) * reach)
+        server.initial_camera.look_at = tuple(centre)
+        scene.add_light_directional(f"{root}/sun", intensity=2.0, cast_shadow=True, position=(1.5, -1.0, 3.0),
+                                    wxyz=_looking_down())
+        scene.add_light_ambient(f"{root}/sky", intensity=0.6) if hasattr(scene, "add_light_ambient") else None
+        self.frames = {}
+        for body in range(1, model.nbody):
+            name = f"{root}/b{body}"
+            self.frames[body] = scene.add_frame(name, show_axes=False)
+            for g in np.flatnonzero(model.geom_bodyid == body):
+                if model.geom_rgba[g, 3] == 0 or model.geom_group[g] > 2:
+                    continue
+                mesh = _mesh(model, g)
+                if mesh is not None:
+                    scene.add_mesh_trimesh(f"{name}/g{g}", mesh, position=tuple(model.geom_pos[g]), wxyz=tuple(model.geom_quat[g]))
+        # sites that mark what matters (the reach target): drawn large and bright
+        for s in range(model.nsite):
+            if model.site(s).name.endswith("target") and model.site_bodyid[s] > 0:
+                import trimesh
+
+                marker = trimesh.creation.icosphere(subdivisions=2, radius=0.025)
+                marker.visual.face_colors = np.tile((*TARGET_COLOUR, 255), (len(marker.faces), 1))
+                scene.add_mesh_trimesh(f"{root}/b{model.site_bodyid[s]}/site{s}", marker, position=tuple(model.site_pos[s]))
+
+    def _floor_height(self) -> float:
+        mujoco.mj_forward(self.model, self.data)
+        planes = np.flatnonzero(self.model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+        if len(planes):
+            return float(self.data.geom_xpos[planes[0], 2])
+        return float(min(self.data.xpos[1:, 2].min() - 0.6, 0.0))  # below a robot without a floor
+
+    def update(self, qpos: np.ndarray, mocap_pos: np.ndarray | None = None) -> None:
+        self.data.qpos[:] = qpos
+        if self.model.nmocap and mocap_pos is not None:
+            self.data.mocap_pos[:] = mocap_pos
+        mujoco.mj_kinematics(self.model, self.data)
+        for body, frame in self.frames.items():
+            frame.position = tuple(self.data.xpos[body])
+            frame.wxyz = tuple(self.data.xquat[body])
+
+
+def _looking_down() -> tuple:
+    """A light's orientation from above and to the side (its -z toward the scene)."""
+    quat = np.zeros(4)
+    mujoco.mju_axisAngle2Quat(quat, np.array([1.0, 0.5, 0.0]) / np.sqrt(1.25), np.radians(35))
+    return tuple(quat)

@@ -1,0 +1,153 @@
+"""The workbench (`python -m farsa.gui`): its live trial against the rollout, its errors, and the
+page in a real browser (Debian's chromium driven by playwright)."""
+
+import pathlib
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from farsa.rerun import rebuild
+from farsa.runread import RunRecord
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+RUN = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=3", "algorithm.generations=3", "engine.threads=1",
+       "seed=4"]
+
+
+@pytest.fixture(scope="module")
+def reach_run(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("gui") / "run"
+    done = subprocess.run([sys.executable, "-m", "farsa", *RUN, f"hydra.run.dir={run_dir}"], capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return run_dir
+
+
+def test_a_live_trial_is_the_rollouts_and_a_clamp_acts_from_the_next_step(reach_run):
+    from farsa.gui.live import LiveTrial
+
+    record = RunRecord(reach_run)
+    experiment = rebuild(record)
+    genome, trials = record.best_genome(), experiment.task.post_evaluation_trials()
+    whole = LiveTrial(experiment, genome, trials, 5, {})
+    whole.speed = 1e6
+    whole.play()
+    whole.wait_for_step(10 ** 6, timeout=120)
+    expected, _, details = experiment.evaluate(genome, {"targets": trials["targets"][5:6]})
+    assert whole.finished and whole.result[0] == expected[0]  # the same fitness, bit for bit
+    assert whole.frames[-1].fitness == pytest.approx(expected[0])  # the fitness so far, at the end
+    live = LiveTrial(experiment, genome, trials, 5, {})
+    live.step(3)
+    live.wait_for_step(2)
+    experiment.network.set_clamp({"motor.0": 1.0})
+    live.step(3)
+    last = live.wait_for_step(5)
+    assert [f.step for f in live.frames] == [-1, 0, 1, 2, 3, 4, 5]
+    assert last.motors[0] == 1.0 and all(f.motors[0] != 1.0 for f in live.frames[1:4])
+    live.close()
+    experiment.network.set_clamp({})
+
+
+def _gui(run_dir, port, *extra):
+    return subprocess.Popen([sys.executable, "-m", "farsa.gui", str(run_dir), "--no-browser", "--port", str(port), *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_bad_input_gets_one_line(tmp_path, reach_run):
+    missing = _gui(tmp_path / "none", _free_port())
+    _, err = missing.communicate(timeout=120)
+    assert missing.returncode == 2 and err.strip().splitlines()[-1] == \
+        f"farsa.gui: error: no run log at {tmp_path / 'none' / 'run.mcap'}; point test.run at a run dir made by `python -m farsa`"
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        busy = _gui(reach_run, port)
+        _, err = busy.communicate(timeout=120)
+    assert busy.returncode == 2 and err.strip() == f"farsa.gui: error: port {port} is in use on 127.0.0.1; pick another with --port"
+
+
+def _motors(page) -> list[float]:
+    text = page.get_by_text("motors:").first.inner_text()
+    return [float(x) for x in text.split("motors:")[1].split()]
+
+
+def _choose(page, label: str, option: str) -> None:
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_as_the_cli_does(reach_run, tmp_path):
+    from playwright.sync_api import sync_playwright
+
+    port = _free_port()
+    server = _gui(reach_run, port, "--seconds", "400")
+    try:
+        deadline = time.monotonic() + 120
+        while "farsa workbench:" not in (line := server.stdout.readline()):
+            assert time.monotonic() < deadline and server.poll() is None, server.stderr.read()[-2000:]
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
+                "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+                "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
+            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page.goto(line.split("farsa workbench:")[1].strip())
+            page.wait_for_selector("text=fitness so far", timeout=60000)
+            shots = []
+            for _ in range(2):  # the arm moves between two screenshots of the 3D view: a live robot is drawn
+                for _ in range(20):
+                    page.get_by_role("button", name="step", exact=True).click()
+                time.sleep(1.5)
+                shots.append(_pixels(page))
+            assert np.mean(np.any(shots[0] != shots[1], axis=-1)) > 0.001
+            free = _motors(page)
+            assert len(free) == 6 and free[0] != 0.25
+            # drive motor.0 by hand: from the next step its output is the slider's
+            page.get_by_text("Lesions and mixer").click()
+            _choose(page, "motor.0", "drive")
+            box = page.locator("label", has_text="motor.0 output").first.locator("xpath=ancestor::div[2]").locator("input").last
+            box.fill("0.25")  # the slider's number box
+            box.press("Enter")
+            time.sleep(0.5)
+            page.get_by_role("button", name="step", exact=True).click()
+            page.wait_for_function("() => document.body.innerText.includes('motors: 0.250')", timeout=30000)
+            assert _motors(page)[0] == 0.25
+            _choose(page, "motor.0", "free")
+            # lesion hidden.0 through the page and post-evaluate: the CLI's lesion gives the same figure
+            _choose(page, "hidden.0", "lesion")
+            page.get_by_text("test.lesion=[hidden.0]").first.wait_for(timeout=30000)
+            page.get_by_role("button", name="post-evaluate with these lesions and clamps").click()
+            page.wait_for_function("() => document.body.innerText.includes('logged in')", timeout=300000)
+            shown = float(re.search(r"reached_percent ([0-9.]+)", page.get_by_text("logged in").first.inner_text()).group(1))
+            page.screenshot(path=str(tmp_path / "workbench.png"))
+            browser.close()
+    finally:
+        server.terminate()
+        server.wait(timeout=60)
+    cli = subprocess.run([sys.executable, "-m", "farsa", *RUN[:2], "action=test", f"test.run={reach_run}", "test.lesion=[hidden.0]",
+                          f"hydra.run.dir={tmp_path / 'test'}"], capture_output=True, text=True, timeout=600)
+    assert cli.returncode == 0, cli.stderr[-2000:]
+    figure = float(re.search(r"reached_percent ([0-9.]+)", cli.stdout).group(1))
+    assert shown == pytest.approx(figure, abs=1e-3)
+    assert list((reach_run / "workbench").glob("*/run.mcap"))  # the page's post-evaluation, logged in the run
+
+
+def _pixels(page) -> np.ndarray:
+    from io import BytesIO
+
+    from PIL import Image
+
+    return np.asarray(Image.open(BytesIO(page.screenshot(clip={"x": 0, "y": 150, "width": 950, "height": 700}))).convert("RGB"))
