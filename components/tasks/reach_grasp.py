@@ -159,7 +159,7 @@ class ReachGrasp(Task):
         self.extension_steps = np.zeros((n, steps))
         self.palm_contact = np.zeros((n, steps), dtype=bool)
         self.digits_touching = np.zeros((n, steps), dtype=np.int8)
-        self.distance = np.zeros(n)
+        self.distance = np.full(n, np.inf)  # D counts from the end-of-trial measurement: 0 before it
         self.lost = np.zeros(n, dtype=bool)
 
     def step(self, sim, step: int) -> None:
