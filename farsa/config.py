@@ -185,3 +185,30 @@ def resolved_yaml(cfg: DictConfig) -> str:
     plain = OmegaConf.to_container(cfg, resolve=True)
     plain.pop("hydra", None)
     return OmegaConf.to_yaml(plain)
+
+
+def key_help(cfg) -> dict[str, str]:
+    """Each key's help, from the comment beside it in the shipped YAML: {"task.trial_steps": "15 s of ..."},
+    for the top-level config and the options `cfg` chose (cfg.robot.name, cfg.task.name, ...)."""
+    root = importlib.resources.files(CONFIG_MODULE)
+    sources = [("", root / f"{CONFIG_NAME}.yaml")]
+    robot, task = (cfg.get("robot") or {}).get("name"), (cfg.get("task") or {}).get("name")
+    if (root / PRESET_GROUP / f"{robot}_{task}.yaml").is_file():  # the preset's keys are global (@package _global_)
+        sources.append(("", root / PRESET_GROUP / f"{robot}_{task}.yaml"))
+    for group in ("robot", "task", "network", "algorithm", "engine", "evaluator"):
+        name = (cfg.get(group) or {}).get("name")
+        if name and (root / group / f"{name}.yaml").is_file():
+            sources.append((f"{group}.", root / group / f"{name}.yaml"))
+    found = {}
+    for prefix, path in sources:
+        stack: list[tuple[int, str]] = []  # (indent, key) of the mappings around a line
+        for line in path.read_text().splitlines():
+            text, _, comment = line.partition(" #")
+            if not text.strip() or text.lstrip().startswith(("#", "-")) or ":" not in text:
+                continue
+            indent = len(text) - len(text.lstrip())
+            key = text.strip().split(":", 1)[0]
+            stack = [(i, k) for i, k in stack if i < indent] + [(indent, key)]
+            if comment.strip():
+                found[prefix + ".".join(k for _, k in stack)] = comment.strip().lstrip("#").strip()
+    return found

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from .. import checkpoint
 from ..errors import FarsaError
 from ..rerun import generation_trials, rebuild, select_and_post_evaluate, write_test_log
 from ..runread import RunRecord, log_parts
@@ -41,10 +42,18 @@ class Workbench:
 
     # -- what can be watched --------------------------------------------------------------
     def individuals(self) -> dict[str, tuple]:
-        """label -> (genome or None for the run's result, generation or None)."""
+        """label -> (genome or None for the run's result, generation or None): the run's result, the
+        final population's candidates (a GA's parents, from the checkpoint) and every generation's champion."""
+        finals = {}
+        if (self.run_dir / checkpoint.NAME).exists():
+            state = checkpoint.load(self.run_dir)
+            if state["algorithm"].get("best_params") is not None:
+                last = int(state["generation"])
+                finals = {f"final candidate {i} (generation {last})": (genome, last)
+                          for i, genome in enumerate(self.experiment.make_algorithm().candidates(state["algorithm"]))}
         found = {f"generation {b['generation']} champion (fitness {b['fitness']:.4g})": (np.array(b["genome"]), b["generation"])
                  for b in reversed(self.record.best)}
-        return {RESULT: (None, None)} | found
+        return {RESULT: (None, None)} | finals | found
 
     def _trials_of(self, generation, trial_set: str) -> tuple[dict, dict]:
         if trial_set == "post-evaluation trials" or generation is None:
@@ -91,7 +100,7 @@ class Workbench:
             gui.add_button("post-evaluate with these lesions and clamps").on_click(lambda _: self._post_evaluate())
             self.evaluated = gui.add_markdown("")
         with gui.add_folder("Configuration", expand_by_default=False):
-            gui.add_markdown(f"```yaml\n{self.record.metadata.get('farsa.config', {}).get('yaml', '')}\n```")
+            gui.add_markdown(config_table(self.record.config))
         self._draw_curves()
 
     # -- controls --------------------------------------------------------------------------
@@ -230,6 +239,31 @@ class Workbench:
         self.evaluated.content = (f"**{headline} {report[headline]:.4g}**, fitness {report['fitness']:.4g} "
                                   f"({self.describe_changes().split('  ')[0]}); logged in `{out}`")
         self.last_report = report
+
+
+def config_table(cfg) -> str:
+    """The run's resolved config as a table: each key, its value, its type and its help (the shipped YAML's comment)."""
+    from omegaconf import OmegaConf
+
+    from ..config import key_help
+
+    helps = key_help(cfg)
+    rows = []
+
+    def walk(tree, prefix):
+        for key, value in tree.items():
+            name = f"{prefix}{key}"
+            if isinstance(value, dict) and value:
+                if name in helps:
+                    rows.append(f"| **{name}** | | | {helps[name]} |")
+                walk(value, f"{name}.")
+            else:
+                shown = str(value).replace("|", "\\|")
+                shown = shown if len(shown) < 60 else shown[:57] + "..."
+                rows.append(f"| {name} | `{shown}` | {type(value).__name__} | {helps.get(name, '').replace('|', '/')} |")
+
+    walk(OmegaConf.to_container(cfg, resolve=True), "")
+    return "| key | value | type | help |\n|---|---|---|---|\n" + "\n".join(rows)
 
 
 def _colour(k: int) -> str:
