@@ -195,6 +195,23 @@ def test_replay_renders_a_video_that_moves(reach_run, tmp_path):
     assert len(frames) > 10 and frames[0].shape == (480, 640, 3)
     assert all(len(np.unique(f[::8, ::8].reshape(-1, 3), axis=0)) > 10 for f in frames[::10])
     assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 0.5  # the arm moved
+    sky = frames[0][20:60, 200:440].reshape(-1, 3).mean(axis=0)  # above the robot: the sky, not black
+    assert sky[2] > 150 and sky[2] > sky[0] + 20
+
+
+def test_the_replays_world_is_readable_and_moves_as_the_run_did(reach_run):
+    import mujoco
+
+    from farsa.analysis.video import readable
+    from farsa.rerun import rebuild
+
+    experiment = rebuild(open_run(reach_run))
+    model, shown = experiment.model, readable(experiment.xml)
+    assert (shown.nq, shown.nbody, shown.nmocap) == (model.nq, model.nbody, model.nmocap)
+    floor = shown.geom("farsa_floor")
+    assert shown.geom_type[floor.id] == mujoco.mjtGeom.mjGEOM_PLANE and shown.geom_contype[floor.id] == 0 == shown.geom_conaffinity[floor.id]
+    assert shown.site("target").size[0] == 0.025 and shown.site("target").rgba[3] == 1.0  # no longer a speck
+    assert shown.nlight == 1 and shown.light_castshadow[0]
 
 
 def test_lesion_script_plots_every_neuron(reach_run):

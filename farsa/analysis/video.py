@@ -2,7 +2,8 @@
 
 The best individual of generation G (default: the last) on trial K, rendered by MuJoCo's
 Renderer (EGL or OSMesa: no display needed) at the control rate, with the time and the
-trial's fitness written over each frame.
+trial's fitness written over each frame, on a copy of the world made readable: a sky, a
+floor, shadows, and targets drawn large.
 """
 
 from __future__ import annotations
@@ -51,6 +52,45 @@ def renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
                          "(Debian: libegl1 libgl1-mesa-dri, or libosmesa6) and set MUJOCO_GL=egl or osmesa") from None
 
 
+def readable(xml: str) -> mujoco.MjModel:
+    """The compiled world with what a person needs to read it, and no change to what moves:
+    a sky, a checkered floor (where the world has none; it touches nothing), a sun that casts
+    shadows, and targets drawn as large opaque red spheres. Bodies and joints are the same, so
+    a trajectory's qpos play on it as they are."""
+    spec = mujoco.MjSpec.from_string(xml)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sky = spec.add_texture(name="farsa_sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+                           builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, rgb1=[0.55, 0.7, 0.9], rgb2=[0.95, 0.96, 1.0],
+                           width=256, height=1536)
+    assert sky is not None
+    if not np.any(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE):
+        spec.add_texture(name="farsa_floor", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                         rgb1=[0.82, 0.82, 0.78], rgb2=[0.7, 0.7, 0.66], mark=mujoco.mjtMark.mjMARK_EDGE,
+                         markrgb=[0.5, 0.5, 0.5], width=512, height=512)
+        floor = spec.add_material(name="farsa_floor", texrepeat=[8, 8])
+        floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "farsa_floor"
+        below = float(data.xpos[1:, 2].min()) - 0.6  # a robot without a floor: well below its lowest part
+        spec.worldbody.add_geom(name="farsa_floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2.0, 2.0, 0.05],
+                                pos=[float(data.xpos[1:, 0].mean()), float(data.xpos[1:, 1].mean()), below],
+                                material="farsa_floor", contype=0, conaffinity=0)
+    spec.worldbody.add_light(name="farsa_sun", pos=[0.5, -0.5, 3.0], dir=[-0.15, 0.15, -1.0], castshadow=True,
+                             type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.7, 0.7, 0.7], specular=[0.2, 0.2, 0.2],
+                             bulbradius=0.0)  # hard shadows: soft ones come out speckled offscreen
+    spec.visual.quality.shadowsize = 4096
+    spec.visual.headlight.diffuse = [0.45, 0.45, 0.45]
+    spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
+    for site in spec.sites:
+        if site.name.endswith("target"):
+            site.size = [0.025, 0.0, 0.0]
+            site.rgba = [0.95, 0.1, 0.1, 1.0]
+    readable_model = spec.compile()
+    if (readable_model.nq, readable_model.nbody, readable_model.nmocap) != (model.nq, model.nbody, model.nmocap):
+        raise FarsaError("the readable copy of the world changed its bodies; this is a farsa bug")
+    return readable_model
+
+
 def frames(model, path, width, height, azimuth, elevation, distance, caption):
     """Yield the trial's frames as (height, width, 3) uint8 arrays."""
     render = renderer(model, width, height)
@@ -95,8 +135,8 @@ def run(args) -> list:
 
     partial = out.with_name(out.stem + ".partial.mp4")  # renamed when complete: a video on disk is whole
     with imageio.get_writer(partial, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
-        for frame in frames(experiment.model, path, args.width, args.height, args.azimuth, args.elevation, args.distance,
-                            caption):
+        for frame in frames(readable(experiment.xml), path, args.width, args.height, args.azimuth, args.elevation,
+                            args.distance, caption):
             writer.append_data(frame)
     partial.replace(out)
     print(f"{len(path.time)} frames at {fps:g} fps, trial fitness {path.fitness:.4g}")
