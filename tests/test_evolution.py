@@ -199,11 +199,12 @@ def test_openai_es_mirrors_its_samples_and_steps_by_adam_along_centred_ranks():
     np.testing.assert_array_equal(es.candidates(told)[1], told["centre"])
 
 
-def test_separable_cmaes_keeps_a_diagonal_covariance_and_resumes_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("population, diagonal", [(8, True), (4, False)])  # 4: pycma keeps a range (mirrors)
+def test_separable_and_small_cmaes_resume_bit_for_bit(tmp_path, population, diagonal):
     from farsa import checkpoint
     from farsa.components.algorithms.cmaes import Cmaes, CmaesConfig
 
-    cfg = CmaesConfig(population=8, diagonal=True)
+    cfg = CmaesConfig(population=population, diagonal=diagonal)
 
     def run(resume_at):
         es = Cmaes(cfg, 30)
@@ -218,10 +219,11 @@ def test_separable_cmaes_keeps_a_diagonal_covariance_and_resumes_bit_for_bit(tmp
         return es, state, asked_all
 
     es, state, whole = run(None)
-    assert es.describe()["covariance"] == "diagonal (separable)"
-    live = es._live[0]  # pycma's separable model: a constant sampler, the scaling per coordinate adapted
-    assert type(live.sm).__name__ == "GaussStandardConstant" and np.ptp(live.sigma_vec.scaling) > 0
-    assert not any(np.shape(v) == (30, 30) for v in state["es"].values())  # no covariance matrix to keep
+    if diagonal:
+        assert es.describe()["covariance"] == "diagonal (separable)"
+        live = es._live[0]  # pycma's separable model: a constant sampler, the scaling per coordinate adapted
+        assert type(live.sm).__name__ == "GaussStandardConstant" and np.ptp(live.sigma_vec.scaling) > 0
+        assert not any(np.shape(v) == (30, 30) for v in state["es"].values())  # no covariance matrix to keep
     _, _, resumed = run(3)
     for a, b in zip(whole, resumed):
         np.testing.assert_array_equal(a, b)

@@ -151,3 +151,60 @@ def _pixels(page) -> np.ndarray:
     from PIL import Image
 
     return np.asarray(Image.open(BytesIO(page.screenshot(clip={"x": 0, "y": 150, "width": 950, "height": 700}))).convert("RGB"))
+
+
+WORKBENCH_RUNS = {
+    "reach_grasp": ["+robot=icub", "+task=reach_grasp", "task.trial_steps=30", "task.hold_steps=2", "algorithm=cmaes",
+                    "algorithm.population=4", "algorithm.generations=2", "engine.threads=1"],
+    "wheeled": ["+robot=epuck", "+task=obstacle_avoidance", "task.trials=2", "task.duration_s=3", "algorithm.generations=2"],
+}
+
+
+@pytest.mark.parametrize("kind", WORKBENCH_RUNS)
+def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
+    import viser
+
+    from farsa.gui.app import Workbench
+
+    done = subprocess.run([sys.executable, "-m", "farsa", *WORKBENCH_RUNS[kind], f"hydra.run.dir={tmp_path}"],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        bench = Workbench(tmp_path, server)
+        assert len(bench.individuals()) >= 3  # the run's result, the final candidates, the champions
+        bench.live.step(5)
+        frame = bench.live.wait_for_step(4)
+        assert frame.step == 4 and frame.fitness is not None and np.ptp(np.array([f.qpos for f in bench.live.frames]), axis=0).max() > 0
+        assert "<svg" in bench.drawing.content and "motors:" in bench.status.content
+        if kind == "reach_grasp":
+            assert set("DTOCQG") <= set(frame.terms) and frame.terms["D"] == 0.0  # D counts from the trial's end
+        bench.live.close()
+    finally:
+        server.stop()
+
+
+def test_a_sweep_shows_each_conditions_curves_and_explores_a_job(tmp_path):
+    import viser
+
+    from farsa.gui.__main__ import _run_of
+    from farsa.gui.app import Workbench
+
+    sweep = tmp_path / "sweep"
+    done = subprocess.run([sys.executable, "-m", "farsa", "-m", *RUN[:2], "task.trials=4", "task.duration_s=2",
+                           "algorithm.generations=3", "seed=1,2", "task.incremental=true,false", f"hydra.sweep.dir={sweep}"],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    run_dir, sweep_dir = _run_of(sweep, 1)
+    assert sweep_dir == sweep and run_dir.parent == sweep
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        bench = Workbench(run_dir, server, sweep_dir)
+        labels = [s["label"] for s in bench.curves.series]
+        assert labels[1:] == [f"task.incremental={v}{part}" for v in ("True", "False") for part in ("", " - std", " + std")]
+        assert len(bench.curves.data) == 7 and len(bench.curves.data[0]) == 3
+        bench.live.close()
+    finally:
+        server.stop()
+    with pytest.raises(Exception, match="jobs 0..3"):
+        _run_of(sweep, 9)

@@ -23,7 +23,7 @@ SKIP = frozenset({"opts", "inopts", "inputargs", "logger", "timer", "gp", "bound
                   "_tell2_args"})  # _tell2_args: the last tell's arguments, kept for debugging only
 # key suffixes: a list of arrays; a numpy scalar; a list of floats, some of them numpy's (the mask
 # says which: arithmetic on np.float64 and on float can differ in the last bit, as pow does)
-ARRAY_LIST, SCALAR, FLOATS, NUMPY_MASK, ITEMS = "#arrays", "#scalar", "#floats", "#numpy", "#items"
+ARRAY_LIST, SCALAR, FLOATS, NUMPY_MASK, ITEMS, RANGE = "#arrays", "#scalar", "#floats", "#numpy", "#items", "#range"
 
 
 def _json(value) -> bool:
@@ -54,6 +54,8 @@ def export(obj, prefix: str = "") -> dict:
             out[path + NUMPY_MASK] = np.array([isinstance(v, np.generic) for v in value])
         elif _json(value):
             out[path] = copy.deepcopy(value)  # pycma goes on changing its own lists and dicts
+        elif type(value) is range:  # small populations: the selective mirrors' indices
+            out[path + RANGE] = [value.start, value.stop, value.step]
         elif type(value) is list and all(isinstance(v, np.ndarray) for v in value):
             out[path + ARRAY_LIST] = np.array(value) if value else np.zeros(0)
         elif type(value).__module__.startswith("cma"):
@@ -80,6 +82,8 @@ def load(obj, state: dict) -> None:
             path, value = path[: -len(SCALAR)], np.asarray(value)[()]
         elif path.endswith(ARRAY_LIST):
             path, value = path[: -len(ARRAY_LIST)], [np.array(v) for v in value]
+        elif path.endswith(RANGE):
+            path, value = path[: -len(RANGE)], range(*value)
         elif isinstance(value, np.ndarray):
             value = value.copy()
         else:

@@ -19,39 +19,49 @@ def add_arguments(parser) -> None:
     parser.add_argument("runs", nargs="+", help="run dirs, or a sweep (multirun) dir")
 
 
-def run(args) -> list:
-    runs, where = load_runs(args.runs)
+def condition_curves(runs) -> dict[str, dict]:
+    """Runs that differ only by seed as one condition: {name: {"runs", "generation", "best" (runs, G),
+    "mean" (runs, G)}}, over the generations all its runs reached; names keep only what differs."""
     groups: dict[str, list] = {}
     for r in runs:
         if len(r.generations):
             groups.setdefault(condition(r), []).append(r.generations)
     shared = set.intersection(*(set(label.split()) for label in groups)) if len(groups) > 1 else set()
-    names = {label: " ".join(t for t in label.split() if t not in shared) or label for label in groups}
-    fig, axes = figure(size=(8.0, 4.8 + 0.22 * 2 * len(groups)))
+    curves = {}
+    for label, tables in groups.items():
+        length = min(len(t) for t in tables)  # seeds of one sweep may have run for different lengths
+        name = " ".join(t for t in label.split() if t not in shared) or label if len(groups) > 1 else label
+        curves[name] = {"label": label, "runs": len(tables), "generation": tables[0]["generation"].to_numpy()[:length] + 1,
+                        "best": np.array([t["best"].to_numpy()[:length] for t in tables]),
+                        "mean": np.array([t["mean"].to_numpy()[:length] for t in tables])}
+    return curves
+
+
+def run(args) -> list:
+    runs, where = load_runs(args.runs)
+    curves = condition_curves(runs)
+    fig, axes = figure(size=(8.0, 4.8 + 0.22 * 2 * len(curves)))
     ax = axes[0, 0]
     colors = iter(["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9"] * 10)
-    for label, tables in groups.items():
+    for name, curve in curves.items():
         color = next(colors)
-        length = min(len(t) for t in tables)  # seeds of one sweep may have run for different lengths
-        x = tables[0]["generation"].to_numpy()[:length] + 1
-        best = np.array([t["best"].to_numpy()[:length] for t in tables])
-        mean = np.array([t["mean"].to_numpy()[:length] for t in tables])
-        name = names[label] if len(groups) > 1 else ""
-        if len(tables) == 1:
+        x, best, mean = curve["generation"], curve["best"], curve["mean"]
+        name = name if len(curves) > 1 else ""
+        if curve["runs"] == 1:
             ax.plot(x, best[0], color=color, label=f"{name} best".strip())
             ax.plot(x, mean[0], color=color, linestyle="--", label=f"{name} mean".strip())
         else:
-            ax.plot(x, best.mean(axis=0), color=color, label=f"{name} best, mean of {len(tables)} seeds".strip())
+            ax.plot(x, best.mean(axis=0), color=color, label=f"{name} best, mean of {curve['runs']} seeds".strip())
             ax.fill_between(x, best.mean(axis=0) - best.std(axis=0), best.mean(axis=0) + best.std(axis=0), color=color,
                             alpha=0.2, linewidth=0)
             ax.plot(x, mean.mean(axis=0), color=color, linestyle="--", label=f"{name} population mean".strip())
-        print(f"{label}: {len(tables)} run(s), {length} generations, final best {best[:, -1].mean():.4g}"
-              + (f" +- {best[:, -1].std():.3g}" if len(tables) > 1 else ""))
+        print(f"{curve['label']}: {curve['runs']} run(s), {len(x)} generations, final best {best[:, -1].mean():.4g}"
+              + (f" +- {best[:, -1].std():.3g}" if curve["runs"] > 1 else ""))
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness")
-    ax.set_title(f"fitness, {sum(map(len, groups.values()))} run(s)")
+    ax.set_title(f"fitness, {sum(c['runs'] for c in curves.values())} run(s)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1 if len(groups) > 2 else 2)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1 if len(curves) > 2 else 2)
     path = output_path(args.out, where, "fitness.png")
     written = [save(fig, path)]
     fronts = [r for r in runs if r.fronts]

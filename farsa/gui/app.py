@@ -24,8 +24,8 @@ MODES = ("free", "lesion", "drive")
 
 
 class Workbench:
-    def __init__(self, run_dir, server):
-        self.run_dir = pathlib.Path(run_dir)
+    def __init__(self, run_dir, server, sweep_dir=None):
+        self.run_dir, self.sweep_dir = pathlib.Path(run_dir), sweep_dir
         self.record = RunRecord(self.run_dir)
         if not self.record.best:
             raise FarsaError(f"{self.record.path} has no generation yet: nothing to watch")
@@ -190,15 +190,34 @@ class Workbench:
             self.monitor.data = data
 
     def _draw_curves(self) -> None:
+        """The run's best and mean per generation; for a sweep, each condition's best, mean +- std over its seeds."""
         import viser.uplot as uplot
 
-        table = self.record.generations
-        data = (table["generation"].to_numpy(float) + 1, table["best"].to_numpy(float), table["mean"].to_numpy(float))
-        if self.curves is None:
+        if self.sweep_dir is None:
+            table = self.record.generations
+            data = (table["generation"].to_numpy(float) + 1, table["best"].to_numpy(float), table["mean"].to_numpy(float))
             series = (uplot.Series(label="generation"), uplot.Series(label="best", stroke="#2b6cd4", width=2),
                       uplot.Series(label="mean", stroke="#888", width=1, dash=(4, 4)))
+            title = "best and mean fitness"
+        else:
+            from ..analysis import open_sweep
+            from ..analysis.fitness import condition_curves
+
+            curves = condition_curves(open_sweep(self.sweep_dir).runs.values())
+            length = min(len(c["generation"]) for c in curves.values())
+            columns, series = [np.arange(1, length + 1, dtype=float)], [uplot.Series(label="generation")]
+            for k, (name, curve) in enumerate(curves.items()):
+                best = curve["best"][:, :length]
+                for part, values, width in (("", best.mean(axis=0), 2), (" - std", best.mean(axis=0) - best.std(axis=0), 1),
+                                            (" + std", best.mean(axis=0) + best.std(axis=0), 1)):
+                    columns.append(values)
+                    series.append(uplot.Series(label=f"{name}{part}", stroke=_colour(k), width=width))
+            data, series, title = tuple(columns), tuple(series), f"best fitness per condition, mean +- std over seeds"
+        if self.curves is None or len(self.curves.series) != len(series):
+            if self.curves is not None:
+                self.curves.remove()
             with self.curves_folder:
-                self.curves = self.server.gui.add_uplot(data, series, title="best and mean fitness", aspect=1.6)
+                self.curves = self.server.gui.add_uplot(data, series, title=title, aspect=1.6)
         else:
             self.curves.data = data
 
