@@ -27,7 +27,11 @@ def closest(word: str, options) -> str:
     return f" (did you mean '{match[0]}'?)" if match else ""
 
 
+RULES: dict[str, str] = {}  # every key a component has checked, and its rule: the workbench shows them
+
+
 def require(ok: bool, key: str, rule: str, value) -> None:
     """Raise a FarsaError naming the key, the rule and the value given, unless ok."""
+    RULES[key] = rule
     if not ok:
         raise FarsaError(f"{key} must be {rule}, got {value!r}")

@@ -261,10 +261,12 @@ class Workbench:
 
 
 def config_table(cfg) -> str:
-    """The run's resolved config as a table: each key, its value, its type and its help (the shipped YAML's comment)."""
+    """The run's resolved config as a table: each key, its value, its type, the rule it must meet where a
+    component checks it, and its help (the shipped YAML's comment)."""
     from omegaconf import OmegaConf
 
     from ..config import key_help
+    from ..errors import RULES  # filled as the run's components checked their settings (rebuild, above)
 
     helps = key_help(cfg)
     rows = []
@@ -274,15 +276,16 @@ def config_table(cfg) -> str:
             name = f"{prefix}{key}"
             if isinstance(value, dict) and value:
                 if name in helps:
-                    rows.append(f"| **{name}** | | | {helps[name]} |")
+                    rows.append(f"| **{name}** | | | | {helps[name]} |")
                 walk(value, f"{name}.")
             else:
                 shown = str(value).replace("|", "\\|")
                 shown = shown if len(shown) < 60 else shown[:57] + "..."
-                rows.append(f"| {name} | `{shown}` | {type(value).__name__} | {helps.get(name, '').replace('|', '/')} |")
+                rule = RULES.get(name, "")
+                rows.append(f"| {name} | `{shown}` | {type(value).__name__} | {rule} | {helps.get(name, '').replace('|', '/')} |")
 
     walk(OmegaConf.to_container(cfg, resolve=True), "")
-    return "| key | value | type | help |\n|---|---|---|---|\n" + "\n".join(rows)
+    return "| key | value | type | must be | help |\n|---|---|---|---|---|\n" + "\n".join(rows)
 
 
 def _colour(k: int) -> str:
