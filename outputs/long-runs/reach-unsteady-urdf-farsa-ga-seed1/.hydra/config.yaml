@@ -153,7 +153,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 1750
+  generations: 2250
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05

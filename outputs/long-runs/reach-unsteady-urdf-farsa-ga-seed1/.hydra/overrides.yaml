@@ -1,5 +1,5 @@
 - +experiment=icub_reach
 - seed=1
 - engine.threads=1
-- algorithm.generations=1750
+- algorithm.generations=2250
 - resume=true

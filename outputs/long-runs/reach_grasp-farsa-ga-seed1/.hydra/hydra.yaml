@@ -118,12 +118,12 @@ hydra:
     - +experiment=icub_reach_grasp
     - seed=1
     - engine.threads=1
-    - algorithm.generations=400
+    - algorithm.generations=500
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=400,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=500,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

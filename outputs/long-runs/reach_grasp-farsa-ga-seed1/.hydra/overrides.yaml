@@ -1,5 +1,5 @@
 - +experiment=icub_reach_grasp
 - seed=1
 - engine.threads=1
-- algorithm.generations=400
+- algorithm.generations=500
 - resume=true

@@ -1,0 +1,6 @@
+- +experiment=icub_reach
+- seed=1
+- engine.threads=1
+- algorithm.mutation_rate=0.025
+- algorithm.generations=500
+- resume=true
