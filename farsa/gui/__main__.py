@@ -63,10 +63,12 @@ def main(argv=None) -> int:
                   file=sys.stderr)
         import viser
 
+        from ..runread import RunRecord
         from .app import Workbench
 
-        server = viser.ViserServer(host=args.host, port=args.port, label="farsa workbench", verbose=False)
         run_dir, sweep_dir = _run_of(pathlib.Path(args.run), args.job)
+        RunRecord(run_dir)  # no run there, or no log: one line before any server starts
+        server = viser.ViserServer(host=args.host, port=args.port, label="farsa workbench", verbose=False)
         try:
             Workbench(run_dir, server, sweep_dir)
         except BaseException:
