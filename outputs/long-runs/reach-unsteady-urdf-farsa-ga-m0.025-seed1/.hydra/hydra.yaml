@@ -119,12 +119,12 @@ hydra:
     - seed=1
     - engine.threads=1
     - algorithm.mutation_rate=0.025
-    - algorithm.generations=500
+    - algorithm.generations=750
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach,algorithm.generations=500,algorithm.mutation_rate=0.025,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach,algorithm.generations=750,algorithm.mutation_rate=0.025,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

@@ -2,5 +2,5 @@
 - seed=1
 - engine.threads=1
 - algorithm.mutation_rate=0.025
-- algorithm.generations=500
+- algorithm.generations=750
 - resume=true

@@ -153,7 +153,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 2250
+  generations: 2500
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05

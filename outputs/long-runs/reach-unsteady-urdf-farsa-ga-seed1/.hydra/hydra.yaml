@@ -118,12 +118,12 @@ hydra:
     - +experiment=icub_reach
     - seed=1
     - engine.threads=1
-    - algorithm.generations=2250
+    - algorithm.generations=2500
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach,algorithm.generations=2250,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach,algorithm.generations=2500,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

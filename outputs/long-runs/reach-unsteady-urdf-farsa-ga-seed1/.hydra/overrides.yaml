@@ -1,5 +1,5 @@
 - +experiment=icub_reach
 - seed=1
 - engine.threads=1
-- algorithm.generations=2250
+- algorithm.generations=2500
 - resume=true
