@@ -15,6 +15,7 @@ compare ratios, not absolute times.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import os
 import time
@@ -188,6 +189,50 @@ def grasp_contact_rate(threads: int) -> dict:
             "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
 
 
+def grasp_physics_shares(threads: int) -> dict:
+    """What the contacts, and all constraints, cost a grasp step: the scripted grasp's own
+    controls for 40 balls replayed in raw mujoco.batch on the model as it is and with them
+    switched off. The as-is replay is farsa's trajectory, so it holds what farsa held."""
+    experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", "task.end_lost_trials=false",
+                                             f"engine.threads={threads}"]))
+    trials = {"ball": experiment.task.ball_positions(np.random.default_rng(0), 40)}
+    start, controls, tables = [], [], []
+
+    def record(step, sim, inputs, outputs):
+        if step < 0:
+            start.append(sim.qpos.copy())
+        else:  # what the actuators and the task (the table's removal) wrote for this step
+            controls.append(sim.ctrl.copy())
+            tables.append(sim.mocap_pos.copy())
+
+    experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials), observer=record)
+    ball_z = experiment.task.ball_qpos + 2
+    substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
+
+    def replay(disable: int) -> tuple[float, int]:
+        model = copy.copy(experiment.model)
+        model.opt.disableflags |= disable
+        batch = mujoco.batch.Batch(model, nsim=40, nthread=threads)
+        qpos, ctrl, mocap_pos = batch.bind("qpos"), batch.bind("ctrl"), batch.bind("mocap_pos")
+
+        def run():
+            batch.reset()
+            qpos[:] = start[0]
+            for control, table in zip(controls, tables):
+                ctrl[:], mocap_pos[:] = control, table
+                batch.step(nstep=substeps)
+
+        wall = _measure(run, 2)
+        return wall, int((qpos[:, ball_z] > start[0][:, ball_z] - experiment.task.cfg.success_drop).sum())
+
+    as_is, held = replay(0)
+    no_contacts, _ = replay(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    no_constraints, _ = replay(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+    return {"case": "reach_grasp-physics-shares", "batch": 40, "threads": threads, "held_replayed": held,
+            "x_real_time": round(40 * len(controls) * experiment.control_dt / as_is, 1),
+            "ratio_no_contacts": round(as_is / no_contacts, 3), "ratio_no_constraints": round(as_is / no_constraints, 3)}
+
+
 def ray_overhead(quick: bool) -> list[dict]:
     """evaluator=ray with 2 workers on this machine against the local batch on 2 threads, on
     the same genomes and trials: what a cluster user pays per generation (startup not counted)."""
@@ -285,6 +330,11 @@ def main(argv=None) -> None:
         rows.append(contact)
         print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
               f" ({contact['held']}/40 held)")
+    shares = grasp_physics_shares(os.cpu_count() or 1)
+    rows.append(shares)
+    print(f"\nthe scripted grasp's controls replayed in raw MuJoCo ({shares['held_replayed']}/40 held), {shares['threads']} thread(s):"
+          f" {shares['ratio_no_contacts']:.2f}x the rate without contacts, {shares['ratio_no_constraints']:.2f}x without any"
+          f" constraint (the ceiling of cheaper contacts)")
     ray_rows = ray_overhead(args.quick)
     if ray_rows:
         print("\nevaluator=ray, 2 workers on this machine, against the local batch on 2 threads (the same genomes and trials):")

@@ -22,6 +22,11 @@ def test_bench_quick_writes_json_rows(tmp_path):
         if row["case"] == "reach_grasp-contact":
             assert row["x_real_time"] > 0 and row["held"] == 40
             continue
+        if row["case"] == "reach_grasp-physics-shares":  # the replay is farsa's own trajectory
+            assert row["held_replayed"] == 40, row
+            # contacts are a real share of a grasp step (2.2x without them measured), but far from all of it
+            assert 1.2 < row["ratio_no_contacts"] < 10 and row["ratio_no_constraints"] > 1.2, row
+            continue
         if row["case"].endswith("+ray-2-workers"):  # where the cluster extra is installed
             assert row["x_real_time"] > 0 and row["ratio_vs_local"] > 0.2, row  # 0.7-0.8 measured, 0.3 under load
             continue
@@ -35,6 +40,7 @@ def test_bench_quick_writes_json_rows(tmp_path):
     if importlib.util.find_spec("ray") is not None:
         assert {"reach-kinematic+ray-2-workers", "reach_grasp-dynamic+ray-2-workers"} <= cases
     assert "full reaching replication" in result.stdout and "one compiled loop" in result.stdout and "ended once the ball is lost" in result.stdout
+    assert "without contacts" in result.stdout
     steps_run = {(row["case"], row["threads"]): row.get("steps_run") for row in rows}
     for threads in {row["threads"] for row in rows}:
         assert steps_run["reach_grasp-dynamic", threads] == 1  # run to the end
