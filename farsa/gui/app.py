@@ -257,7 +257,6 @@ class Workbench:
         headline = self.experiment.task.headline
         self.evaluated.content = (f"**{headline} {report[headline]:.4g}**, fitness {report['fitness']:.4g} "
                                   f"({self.describe_changes().split('  ')[0]}); logged in `{out}`")
-        self.last_report = report
 
 
 def config_table(cfg) -> str:

@@ -53,7 +53,7 @@ class Scene:
         server.initial_camera.look_at = tuple(centre)
         scene.add_light_directional(f"{root}/sun", intensity=2.0, cast_shadow=True, position=(1.5, -1.0, 3.0),
                                     wxyz=_looking_down())
-        scene.add_light_ambient(f"{root}/sky", intensity=0.6) if hasattr(scene, "add_light_ambient") else None
+        scene.add_light_ambient(f"{root}/sky", intensity=0.6)
         self.frames = {}
         for body in range(1, model.nbody):
             name = f"{root}/b{body}"
