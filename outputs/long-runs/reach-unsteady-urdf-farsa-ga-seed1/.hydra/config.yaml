@@ -148,12 +148,21 @@ network:
   name: layered
   hidden: 4
   neuron: logistic
+  motor_neuron: logistic
+  recurrent_hidden: false
+  recurrent_motors: false
+  input_to_motors: false
+  hidden_bias: true
+  motor_bias: true
+  plasticity: none
+  hebbian_rule: abcd
+  max_learning_rate: 0.1
   frozen: {}
   circuits: []
   clamp: null
 algorithm:
   name: steady_state
-  generations: 2500
+  generations: 5000
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05
@@ -162,7 +171,7 @@ algorithm:
   average_parent_fitness: true
 engine:
   name: kinematic
-  threads: 1
+  threads: 2
   fused: true
 evaluator:
   name: local

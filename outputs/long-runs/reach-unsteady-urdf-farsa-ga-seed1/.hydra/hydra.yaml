@@ -117,13 +117,13 @@ hydra:
     task:
     - +experiment=icub_reach
     - seed=1
-    - engine.threads=1
-    - algorithm.generations=2500
+    - engine.threads=2
+    - algorithm.generations=5000
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach,algorithm.generations=2500,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach,algorithm.generations=5000,engine.threads=2,resume=true,seed=1
     id: ???
     num: ???
     config_name: config
@@ -137,7 +137,7 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /var/tmp/farsa-runs
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg

@@ -1,5 +1,5 @@
 - +experiment=icub_reach
 - seed=1
-- engine.threads=1
-- algorithm.generations=2500
+- engine.threads=2
+- algorithm.generations=5000
 - resume=true
