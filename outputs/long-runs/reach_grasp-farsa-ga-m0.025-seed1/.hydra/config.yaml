@@ -1,6 +1,6 @@
 seed: 1
 action: evolve
-resume: false
+resume: true
 test:
   run: null
   engine: null
@@ -195,7 +195,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 100
+  generations: 200
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.025
@@ -206,7 +206,7 @@ engine:
   name: dynamic
   timestep: 0.005
   substeps: null
-  threads: 1
+  threads: 2
   integrator: implicitfast
   cone: elliptic
   impratio: 10.0

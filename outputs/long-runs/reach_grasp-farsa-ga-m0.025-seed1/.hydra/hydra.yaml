@@ -117,14 +117,14 @@ hydra:
     task:
     - +experiment=icub_reach_grasp
     - seed=1
-    - engine.threads=1
+    - engine.threads=2
     - algorithm.mutation_rate=0.025
-    - algorithm.generations=100
-    - resume=false
+    - algorithm.generations=200
+    - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=100,algorithm.mutation_rate=0.025,engine.threads=1,resume=false,seed=1
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=200,algorithm.mutation_rate=0.025,engine.threads=2,resume=true,seed=1
     id: ???
     num: ???
     config_name: config
@@ -138,7 +138,7 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /var/tmp/farsa-runs
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg

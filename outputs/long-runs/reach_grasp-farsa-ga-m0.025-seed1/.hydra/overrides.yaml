@@ -1,6 +1,6 @@
 - +experiment=icub_reach_grasp
 - seed=1
-- engine.threads=1
+- engine.threads=2
 - algorithm.mutation_rate=0.025
-- algorithm.generations=100
-- resume=false
+- algorithm.generations=200
+- resume=true
