@@ -85,8 +85,21 @@ def _motors(page) -> list[float]:
 
 
 def _choose(page, label: str, option: str) -> None:
-    page.get_by_label(label, exact=True).click()
-    page.get_by_role("option", name=option, exact=True).click()
+    """Pick a dropdown's option; the click that opens it is retried, as one made while a folder
+    still unfolds can land before the list is drawn (seen once in CI)."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+    choice = page.get_by_role("option", name=option, exact=True)
+    for attempt in range(6):
+        page.get_by_label(label, exact=True).click()
+        try:
+            choice.wait_for(state="visible", timeout=5000)
+            break
+        except PlaywrightTimeout:
+            if attempt == 5:
+                raise
+            page.keyboard.press("Escape")
+    choice.click()
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")

@@ -5,7 +5,7 @@ import pytest
 from conftest import run_farsa
 
 import farsa
-from farsa.components.tasks.reach_grasp import fitness_components, scripted_grasp as scripted_controller
+from farsa.components.tasks.reach_grasp import COMPONENTS, fitness_components, scripted_grasp as scripted_controller
 from farsa.runread import RunRecord
 
 HOLD_5_S = "task.hold_steps=100"  # 5 s without the table: creep only shows after a few seconds
@@ -172,3 +172,12 @@ def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
     assert (ended_details["G"][lost] == 0).all() and (ended_details["success"][lost] == 0).all()
     assert (full_details["G"][lost] == 0).all() and (full_details["D"][lost] < 0.05).all()
     assert np.abs(ended[lost] - full[lost]).max() < 0.02  # the frozen terms: what a full trial gives
+
+
+def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_experiment):
+    task = grasp_experiment.task
+    success = np.array([1, 0, 0, 1, 1, 0], float)  # trial i is in area i % 4
+    details = {"success": success} | {k: np.zeros(6) for k in COMPONENTS}
+    assert task.report(details)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0, "area_2": 0.0, "area_3": 100.0}
+    few = {k: v[:2] for k, v in details.items()}
+    assert task.report(few)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0}

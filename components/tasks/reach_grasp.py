@@ -218,10 +218,10 @@ class ReachGrasp(Task):
     headline = "success_rate"
 
     def report(self, details: dict) -> dict:
-        per_area = {}
         count = len(details["success"])
-        for i in range(len(self.cfg.areas)):
-            per_area[f"area_{i}"] = float(100.0 * details["success"][np.arange(count) % len(self.cfg.areas) == i].mean())
+        area_of_trial = np.arange(count) % len(self.cfg.areas)
+        per_area = {f"area_{i}": float(100.0 * details["success"][area_of_trial == i].mean())
+                    for i in range(len(self.cfg.areas)) if np.any(area_of_trial == i)}  # fewer trials than areas: only those drawn
         return {
             "trials": int(count),
             "success_rate": float(details["success"].mean()),
