@@ -119,12 +119,12 @@ hydra:
     - seed=1
     - engine.threads=2
     - algorithm.mutation_rate=0.025
-    - algorithm.generations=500
+    - algorithm.generations=600
     - resume=true
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=500,algorithm.mutation_rate=0.025,engine.threads=2,resume=true,seed=1
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=600,algorithm.mutation_rate=0.025,engine.threads=2,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

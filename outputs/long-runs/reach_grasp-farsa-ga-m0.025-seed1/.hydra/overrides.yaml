@@ -2,5 +2,5 @@
 - seed=1
 - engine.threads=2
 - algorithm.mutation_rate=0.025
-- algorithm.generations=500
+- algorithm.generations=600
 - resume=true
