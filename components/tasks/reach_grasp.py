@@ -132,10 +132,14 @@ class ReachGrasp(Task):
                                        ": add a hand_flexion actuator")
 
     # -- trials -------------------------------------------------------------------------
+    def area_of_trial(self, count: int) -> np.ndarray:
+        """Which area each of count trials uses: the areas in turn, so each gets its share."""
+        return np.arange(count) % len(self.areas)
+
     def ball_positions(self, rng: np.random.Generator, count: int) -> np.ndarray:
         """count ball centres on the table, in the areas in turn, each at random in its square."""
         c = self.cfg
-        area = self.areas[np.arange(count) % len(self.areas)]  # areas in turn, so each gets its share
+        area = self.areas[self.area_of_trial(count)]
         xy = area + rng.uniform(-c.area_side / 2, c.area_side / 2, size=(count, 2))
         return np.column_stack([xy, np.full(count, c.table_top + c.ball_radius)])
 
@@ -219,9 +223,9 @@ class ReachGrasp(Task):
 
     def report(self, details: dict) -> dict:
         count = len(details["success"])
-        area_of_trial = np.arange(count) % len(self.cfg.areas)
-        per_area = {f"area_{i}": float(100.0 * details["success"][area_of_trial == i].mean())
-                    for i in range(len(self.cfg.areas)) if np.any(area_of_trial == i)}  # fewer trials than areas: only those drawn
+        area = self.area_of_trial(count)
+        per_area = {f"area_{i}": float(100.0 * details["success"][area == i].mean())
+                    for i in np.unique(area)}  # fewer trials than areas: only those drawn
         return {
             "trials": int(count),
             "success_rate": float(details["success"].mean()),
