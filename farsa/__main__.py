@@ -140,7 +140,7 @@ def check_resumable(run_dir: pathlib.Path, cfg: DictConfig) -> None:
 
 
 def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
-    from .evolution import summary
+    from .evolution import summary, tables
     from .rerun import neuron_clamp, select_and_post_evaluate, write_test_log
     from .runread import RunRecord
 
@@ -152,6 +152,8 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
     print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
+    if tables(report):
+        print(tables(report))
     write_test_log(run_dir, experiment, changes, record, report, picked, clamp)
     return 0
 

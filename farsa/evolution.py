@@ -125,7 +125,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
             log.info("selected %s (fitness %.4g there)", record["winner_source"], record["candidates"][record["winner"]]["fitness"])
             report = final.post_evaluate(chosen, curriculum=curriculum)
             result |= {"post_evaluation": report, "selection": record, "selected_params": chosen}
-            log.info("post-evaluation: %s", summary(report))
+            log.info("post-evaluation: %s", summary(report) + ("\n" + tables(report) if tables(report) else ""))
             if runlog:
                 runlog.write("/farsa/selection", record | {"generation": generations - 1})
                 runlog.write("/farsa/post_evaluation", report | {"generation": generations - 1, "selected": record["winner_source"],
@@ -182,3 +182,17 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
 def summary(report: dict) -> str:
     return ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                      for k, v in report.items() if not isinstance(v, (list, dict)))
+
+
+def tables(report: dict) -> str:
+    """A report's tables (its values that are lists of rows, e.g. the grasp's by_area), as aligned text."""
+    out = []
+    for name, rows in report.items():
+        if not (isinstance(rows, list) and rows and all(isinstance(r, dict) for r in rows)):
+            continue
+        head = list(rows[0])
+        cells = [head] + [[str(r.get(k, "")) for k in head] for r in rows]
+        widths = [max(len(row[i]) for row in cells) for i in range(len(head))]
+        out.append(f"{name}:")
+        out += ["  " + "  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in cells]
+    return "\n".join(out)

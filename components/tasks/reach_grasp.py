@@ -15,6 +15,11 @@ nc; 0 if none), Q = min(f / 4, 1) (f: most fingers touching the ball at once), a
 from the ball's vertical displacement o_z after the table is removed (metres).
 Contacts with the ball are read from MuJoCo contact sensors, so pressing the table
 does not count. The trial count follows the paper's curriculum.
+
+The post-evaluation keeps the table away for `long_hold_steps` (5 s) and reports, beside
+the paper's success (held after its 10 steps), the ball still held at the end of the long
+hold and the ball lifted above its start; by area, where the palm ended and what the ball
+touched (fingers, palm, arm), so an area-blind sweep or a pocket that is not a grasp shows.
 """
 
 from __future__ import annotations
@@ -44,9 +49,14 @@ class ReachGraspConfig(TaskConfig):
     name: str = "reach_grasp"
     trial_steps: int = 300
     hold_steps: int = 10  # with the table removed
+    long_hold_steps: int = 100  # the post-evaluation's stricter test: still held 5 s after the table went
     post_evaluation_trials: int = 100
     ball_radius: float = 0.03  # m
     ball_mass: float = 0.05  # kg
+    # sliding, torsional, rolling friction of the ball and of the table; the hand's own
+    # (robot.hand_friction, at a higher priority) rules the hand's contacts with the ball
+    ball_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
+    table_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
     table_top: float = -0.05  # m, in the robot's root frame
     table_centre: List[float] = dataclasses.field(default_factory=lambda: [-0.36, 0.0])
     table_half_size: List[float] = dataclasses.field(default_factory=lambda: [0.18, 0.2, 0.02])
@@ -82,8 +92,12 @@ class ReachGrasp(Task):
         levels = cfg.curriculum
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
+        require(cfg.long_hold_steps >= 0, "task.long_hold_steps", "0 or more", cfg.long_hold_steps)
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
         self.areas = np.asarray(cfg.areas, dtype=float)
+        for key in ("ball_friction", "table_friction"):
+            values = list(getattr(cfg, key))
+            require(len(values) == 3 and min(values) >= 0, f"task.{key}", "3 values of 0 or more (sliding, torsional, rolling)", values)
 
     def trials(self, curriculum: dict) -> int:
         return self.cfg.curriculum.trials[curriculum["curriculum_level"]]
@@ -100,11 +114,11 @@ class ReachGrasp(Task):
         table = world.arena.worldbody.add("body", name="table", mocap=True,
                                           pos=[*c.table_centre, c.table_top - c.table_half_size[2]])
         table.add("geom", name="table", type="box", size=list(c.table_half_size), rgba=[0.6, 0.45, 0.3, 1],
-                  contype=3, conaffinity=3)
+                  contype=3, conaffinity=3, friction=list(c.table_friction))
         ball = world.arena.worldbody.add("body", name="ball", pos=[*c.areas[0], c.table_top + c.ball_radius])
         ball.add("freejoint", name="ball")
         ball.add("geom", name="ball", type="sphere", size=[c.ball_radius], mass=c.ball_mass, rgba=[0.9, 0.1, 0.1, 1],
-                 contype=3, conaffinity=3, condim=4, friction=[1.5, 0.02, 0.0001], solref=[0.01, 1],
+                 contype=3, conaffinity=3, condim=3, friction=list(c.ball_friction), solref=[0.01, 1],
                  solimp=[0.95, 0.99, 0.001])
         ball.add("site", name="ball", size=[0.005])
 
@@ -118,6 +132,12 @@ class ReachGrasp(Task):
             spec.add_sensor(name=f"ball_{digit}_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
                             objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=qualified(body),
                             reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
+        # every contact of the ball, and those with the table: the rest are the arm's
+        spec.add_sensor(name="ball_any_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_BODY, objname="ball", intprm=found)
+        spec.add_sensor(name="ball_table_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="table",
+                        reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
 
     def bind(self, world) -> None:
         model = world.model
@@ -128,6 +148,7 @@ class ReachGrasp(Task):
         self.table_pos = np.array([*self.cfg.table_centre, self.cfg.table_top - self.cfg.table_half_size[2]])
         self.palm_adr = model.sensor("ball_palm_contact").adr[0]
         self.digit_adr = np.array([model.sensor(f"ball_{d}_contact").adr[0] for d in self.cfg.digits])
+        self.any_adr, self.table_adr = model.sensor("ball_any_contact").adr[0], model.sensor("ball_table_contact").adr[0]
         self.extension = world.reading("hand_extension", "task reach_grasp (finger extension, eqs. 6-7)",
                                        ": add a hand_flexion actuator")
 
@@ -151,9 +172,14 @@ class ReachGrasp(Task):
         return {"ball": self.ball_positions(rng, max(self.cfg.curriculum.trials))}
 
     def post_evaluation_trials(self) -> dict:
-        return {"ball": self.ball_positions(np.random.default_rng(2014), self.cfg.post_evaluation_trials)}
+        """The 100 balls, each held for the long hold (the paper's success is read on the way)."""
+        count = self.cfg.post_evaluation_trials
+        return {"ball": self.ball_positions(np.random.default_rng(2014), count),
+                "hold_steps": np.full(count, max(self.cfg.hold_steps, self.cfg.long_hold_steps))}
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
+        hold = int(np.max(trials["hold_steps"])) if "hold_steps" in trials else self.cfg.hold_steps
+        self.trial_steps = self.steps + max(hold, self.cfg.hold_steps)
         balls = np.tile(trials["ball"], (individuals, 1))
         sim.qpos[:, self.ball_qpos:self.ball_qpos + 3] = balls
         sim.qpos[:, self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
@@ -165,6 +191,9 @@ class ReachGrasp(Task):
         self.digits_touching = np.zeros((n, steps), dtype=np.int8)
         self.distance = np.full(n, np.inf)  # D counts from the end-of-trial measurement: 0 before it
         self.lost = np.zeros(n, dtype=bool)
+        self.palm_end = np.full((n, 3), np.nan)  # where the palm was when the table went
+        self.touched_end = None  # which parts touched the ball then
+        self.paper_test = None  # (o_z, touching by part) after the paper's hold
 
     def step(self, sim, step: int) -> None:
         if step < self.steps:
@@ -175,7 +204,20 @@ class ReachGrasp(Task):
         if step == self.steps - 1:
             gap = sim.site_xpos[:, self.hand_site] - sim.site_xpos[:, self.ball_site]
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
+            self.palm_end = sim.site_xpos[:, self.hand_site].copy()
+            self.touched_end = self._ball_state(sim)[1]
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
+        if step == self.steps + self.cfg.hold_steps - 1:
+            self.paper_test = self._ball_state(sim)
+
+    def _ball_state(self, sim) -> tuple[np.ndarray, dict]:
+        """The ball's fall since its start (m), and which parts touch it: fingers, palm, arm."""
+        sensordata = sim.field("sensordata")
+        fingers = (sensordata[:, self.digit_adr] > 0).any(axis=1)
+        palm = sensordata[:, self.palm_adr] > 0
+        arm = sensordata[:, self.any_adr] - sensordata[:, self.table_adr] - sensordata[:, self.palm_adr] \
+            - sensordata[:, self.digit_adr].sum(axis=1) > 0
+        return sim.site_xpos[:, self.ball_site, 2] - self.start_z, {"fingers": fingers, "palm": palm, "arm": arm}
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """The trials whose ball is not lost; a lost one is frozen where it was lost."""
@@ -187,17 +229,24 @@ class ReachGrasp(Task):
         return np.flatnonzero(~self.lost) if self.lost.any() else None
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
-        components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching,
-                                        sim.site_xpos[:, self.ball_site, 2] - self.start_z)
+        o_z, touched = self.paper_test if self.paper_test is not None else self._ball_state(sim)
+        components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching, o_z)
         # a lost ball ends the trial far from the hand (on the floor): D and G are 0, as in a full trial
         for term in ("D", "G"):
             components[term] = np.where(self.lost, 0.0, components[term])
         fitness = 0.3 * components["D"] + 0.2 * components["T"] + 0.2 * components["O"] * components["C"] \
             + 0.3 * components["Q"] + components["G"]
-        sensordata = sim.field("sensordata")
-        touching = (sensordata[:, self.palm_adr] > 0) | (sensordata[:, self.digit_adr] > 0).any(axis=1)
-        held = (components["o_z"] > -self.cfg.success_drop) & touching & ~self.lost
-        return fitness, components | {"success": held.astype(float), "lost": self.lost.astype(float)}
+        held = (o_z > -self.cfg.success_drop) & (touched["fingers"] | touched["palm"]) & ~self.lost
+        palm = self.palm_end
+        details = components | {"success": held.astype(float), "lifted": (held & (o_z > 0)).astype(float),
+                                "lost": self.lost.astype(float), "palm_x": palm[:, 0], "palm_y": palm[:, 1],
+                                "palm_z": palm[:, 2]} \
+            | {f"touch_{part}": (self.touched_end or touched)[part].astype(float) for part in touched}
+        if self.trial_steps > self.steps + self.cfg.hold_steps:  # these trials had the long hold: read it now
+            long_z, long_touched = self._ball_state(sim)
+            details["held_long"] = ((long_z > -self.cfg.success_drop) & (long_touched["fingers"] | long_touched["palm"])
+                                    & ~self.lost).astype(float)
+        return fitness, details
 
     # -- curriculum ---------------------------------------------------------------------
     def initial_curriculum(self) -> dict:
@@ -222,14 +271,35 @@ class ReachGrasp(Task):
     headline = "success_rate"
 
     def report(self, details: dict) -> dict:
+        """The paper's success rate, with the long hold's and the lift's beside it, and by area:
+        each rate, where the palm ended (its spread across areas: one place for all is area-blind)
+        and what touched the ball when the table went."""
         count = len(details["success"])
         area = self.area_of_trial(count)
-        per_area = {f"area_{i}": float(100.0 * details["success"][area == i].mean())
-                    for i in np.unique(area)}  # fewer trials than areas: only those drawn
+        drawn = np.unique(area)  # fewer trials than areas: only those drawn
+        long_hold = "held_long" in details
+        rates = {"success": "success_rate"} | ({"held_long": "held_long_rate"} if long_hold else {}) | {"lifted": "lifted_rate"}
+        by_area = []
+        for i in drawn:
+            mine = area == i
+            row = {"area": int(i), "trials": int(mine.sum())}
+            row |= {f"{key.removesuffix('_rate')} %": round(100.0 * float(details[name][mine].mean()), 1)
+                    for name, key in rates.items()}
+            row |= {f"palm {axis} cm": round(100.0 * float(np.nanmean(details[f"palm_{axis}"][mine])), 1) for axis in "xyz"}
+            row |= {f"{part} touch %": round(100.0 * float(details[f"touch_{part}"][mine].mean()), 1)
+                    for part in ("fingers", "palm", "arm")}
+            by_area.append(row)
+        palm_means = np.array([[details[f"palm_{axis}"][area == i].mean() for axis in "xyz"] for i in drawn])
+        spread = float(np.max(np.linalg.norm(palm_means[:, None] - palm_means[None], axis=2))) if len(drawn) > 1 else 0.0
         return {
             "trials": int(count),
             "success_rate": float(details["success"].mean()),
-            "success_percent_by_area": per_area,
+        } | ({"held_long_rate": float(details["held_long"].mean()),
+              "long_hold_s": round(self.cfg.long_hold_steps / self.cfg.control_hz, 3)} if long_hold else {}) | {
+            "lifted_rate": float(details["lifted"].mean()),
+            "palm_spread_cm": round(100.0 * spread, 2),  # the largest distance between two areas' mean palm ends
+            "success_percent_by_area": {f"area_{row['area']}": row["success %"] for row in by_area},
+            "by_area": by_area,
         } | {f"mean_{k}": float(np.mean(details[k])) for k in COMPONENTS}
 
     def describe(self) -> dict:

@@ -9,6 +9,9 @@ LEFT_ARM_JOINTS = tuple(f"l_{j}" for j in ARM_JOINTS)
 RIGHT_ARM_JOINTS = tuple(f"r_{j}" for j in ARM_JOINTS)
 JOINTS = TORSO_JOINTS + NECK_JOINTS + LEFT_ARM_JOINTS + RIGHT_ARM_JOINTS
 
+# links with a convex-hull collision shape beside their capsule (robots/icub/model_builder.py)
+HULL_LINKS = ("l_forearm", "r_forearm", "l_wrist_1", "r_wrist_1")
+
 HAND_FRAME_SITES = ("l_hand_dh_frame", "r_hand_dh_frame")
 
 # Palm centre in the hand DH frame (metres). iKin puts the arm's end-effector at the palm

@@ -8,6 +8,10 @@ What the derivation does, and why:
 - keeps CAD inertias from a real-robot model (the Gazebo ones carry 0.01 kg m^2 stand-ins);
 - replaces every mesh by one capsule fitted to the mesh's vertices (principal axis),
   because convex-hull collision on the raw meshes gives ~100 self-contacts and NaNs;
+- adds, for the links the hand and the ball can meet (constants.HULL_LINKS), a second
+  shape: the mesh's convex hull (MuJoCo computes it from the vertices). A capsule fitted
+  to the forearm bulges 1-2 cm past its real surface beside the palm, a pocket that held
+  balls; the robot component keeps one of the two shapes per link (robot.hull_links);
 - loads with fusestatic off so that `l_hand_dh_frame` / `r_hand_dh_frame` survive as
   sites, then fuses the static links;
 - adds the palm-centre sites `l_palm` / `r_palm`.
@@ -161,6 +165,12 @@ def build_xml(model_name: str = constants.URDF_MODEL) -> str:
             mass=0,  # inertias come from the URDF, not from the capsule
             rgba=[0.85, 0.85, 0.85, 1.0],
         )
+
+    for link in constants.HULL_LINKS:
+        points = np.unique(vertices[link].round(6), axis=0)
+        spec.add_mesh(name=f"{link}_hull", uservert=points.ravel().tolist())
+        spec.body(link).add_geom(name=f"{link}_hull", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{link}_hull",
+                                 mass=0, rgba=[0.85, 0.85, 0.85, 1.0])
 
     for side in ("l", "r"):
         frame = spec.body(f"{side}_hand_dh_frame")

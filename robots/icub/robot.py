@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import List
+
 import mujoco
 import numpy as np
 from dm_control import mjcf
 
+from farsa.errors import FarsaError, closest, require
 from farsa.interfaces import Robot, RobotConfig
 from farsa.registry import register
 
@@ -19,6 +22,11 @@ class IcubConfig(RobotConfig):
     urdf_model: str = constants.URDF_MODEL  # which icub-models robot to derive from
     right_hand: bool = True  # the five-finger hand of robots/icub/hand.py
     eye_camera: bool = True  # camera "eye" on the head, between the eyes
+    # links that collide as their mesh's convex hull instead of a fitted capsule ([]: capsules only)
+    hull_links: List[str] = dataclasses.field(default_factory=lambda: ["r_forearm", "r_wrist_1"])
+    # sliding, torsional, rolling friction; the hand's geoms have priority, so theirs rules their contacts
+    hand_friction: List[float] = dataclasses.field(default_factory=lambda: [1.5, 0.02, 0.0001])
+    link_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
 
 
 def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:
@@ -42,11 +50,25 @@ class Icub(Robot):
     Config = IcubConfig
     gravity_compensation = True  # the servos hold posture instead of fighting gravity
 
+    def __init__(self, cfg):
+        super().__init__(cfg)
+        for link in cfg.hull_links:
+            if link not in constants.HULL_LINKS:
+                raise FarsaError(f"robot.hull_links: '{link}' has no hull{closest(link, constants.HULL_LINKS)}; "
+                                 f"available: {', '.join(constants.HULL_LINKS)}")
+        for key in ("hand_friction", "link_friction"):
+            values = list(getattr(cfg, key))
+            require(len(values) == 3 and min(values) >= 0, f"robot.{key}", "3 values of 0 or more (sliding, torsional, rolling)", values)
+
     def build(self) -> mjcf.RootElement:
         """A fresh MJCF tree of the derived model (the XML itself is cached)."""
         robot = mjcf.from_xml_string(model_builder.cached_xml(self.cfg.urdf_model), model_dir="")
+        for link in constants.HULL_LINKS:  # one collision shape per link: its hull or its capsule
+            robot.find("geom", f"{link}_capsule" if link in self.cfg.hull_links else f"{link}_hull").remove()
+        for geom in robot.find_all("geom"):
+            geom.friction = list(self.cfg.link_friction)
         if self.cfg.right_hand:
-            hand.add_right_hand(robot)
+            hand.add_right_hand(robot, list(self.cfg.hand_friction))
         if self.cfg.eye_camera:
             add_eye_camera(robot, model_builder.cached_xml(self.cfg.urdf_model))
         for geom in robot.find_all("geom"):
