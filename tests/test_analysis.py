@@ -163,11 +163,20 @@ def test_reach_accuracy_draws_figure_2(reach_sweep):
 
 def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
     out = analysis("grasp-success", grasp_sweep)
-    table, picture = out[-2], out[-1]
-    rows = [row for row in open(table).read().splitlines() if row.startswith("| ") and row[2].isdigit()]
+    table, picture, areas = out[-3:]
+    text = open(table).read()
+    assert "| success % | held 5 s % | lifted % | palm spread cm |" in text
+    rows = [row for row in text.splitlines() if row.startswith("| ") and row[2].isdigit()]
     assert [row.split("|")[2].strip() for row in rows] == ["1", "2"]  # one row per replication, with its seed
     [axes] = assert_picture(picture)
     runs = list(open_sweep(grasp_sweep).runs.values())
+    figures = assert_picture(areas)  # per replication: rates, palm ends, touches, by area
+    assert len(figures) == 3 * len(runs)
+    for run, (rates, palms, touches) in zip(runs, zip(*[iter(figures)] * 3)):
+        by_area = run.post_evaluation["by_area"]
+        ends = sorted([a["palm y cm"], a["palm x cm"]] for a in by_area)
+        np.testing.assert_allclose(sorted(map(list, palms["points"][1])), ends)
+        assert len(rates["bars"]) == 3 * len(by_area) and len(touches["bars"]) == 3 * len(by_area)
     for key in ("D", "T", "O", "C", "Q", "G"):  # each component: the mean over the champions' trials, per generation
         plotted = [entry for entry in axes["lines"] if entry["label"].startswith(f"{key}:")]
         expected = np.mean([[np.mean(b["trials"][key]) for b in run.best] for run in runs], axis=0)

@@ -1,5 +1,9 @@
 """The reach-grasp-lift task of paper section 5, and the physics it stands on."""
 
+import json
+import pathlib
+
+import mujoco
 import numpy as np
 import pytest
 from conftest import run_farsa
@@ -181,3 +185,58 @@ def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_ex
     assert task.report(details)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0, "area_2": 0.0, "area_3": 100.0}
     few = {k: v[:2] for k, v in details.items()}
     assert task.report(few)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0}
+
+
+PINCH = json.loads((pathlib.Path(__file__).parent / "data" / "pinch_genome.json").read_text())
+
+
+def test_the_pinched_ball_sits_clear_of_the_real_forearm():
+    """Where the pinch genome wedged the ball, the fitted capsule touches it; the mesh's hull is 4.6 mm away."""
+    gap = {}
+    for overrides, geom in ((["robot.hull_links=[]"], "icub/r_forearm_capsule"), ([], "icub/r_forearm_hull")):
+        experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"] + overrides))
+        model = experiment.model
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        forearm, ball = data.body("icub/r_forearm"), experiment.task.ball_qpos
+        data.qpos[ball:ball + 3] = forearm.xpos + forearm.xmat.reshape(3, 3) @ PINCH["ball_in_forearm_frame"]
+        mujoco.mj_forward(model, data)
+        gap[geom] = mujoco.mj_geomDistance(model, data, model.geom("ball").id, model.geom(geom).id, 0.1, None)
+    assert gap["icub/r_forearm_capsule"] < 0 < 0.003 < gap["icub/r_forearm_hull"], gap
+
+
+@pytest.mark.parametrize("model, holds", [([], False), (["robot.hull_links=[]", "task.ball_friction=[1.5,0.02,0.0001]"], True)],
+                         ids=["fixed model", "capsule forearm, ball at 1.5"])
+def test_the_pinch_genome_holds_no_ball_on_the_fixed_model(model, holds):
+    """The genome that scored 26 % by pinching the ball against the forearm holds none now (it held every
+    near ball on the old shapes and friction, the contrast that shows the test can fail)."""
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"] + model))
+    balls = experiment.task.ball_positions(np.random.default_rng(7), 8)
+    _, _, details = experiment.evaluate(np.asarray(PINCH["genome"])[None], {"ball": balls})
+    near = experiment.task.area_of_trial(8) == 0
+    if holds:
+        assert details["success"][0, near].all() and (details["touch_arm"][0, near] == 1).all()
+    else:
+        assert not details["success"][0].any() and (details["o_z"][0] < -0.1).all()
+
+
+def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "task.post_evaluation_trials=8",
+                                              "task.trial_steps=200"]))
+    balls = placements(experiment.task)[[0, 5, 10, 15]]  # each area's centre
+    scripted = scripted_controller(experiment, balls)
+    trials = experiment.task.post_evaluation_trials() | {"ball": balls, "hold_steps": np.full(4, 100)}
+    assert experiment.task.post_evaluation_trials()["hold_steps"].tolist() == [100] * 8  # 5 s at 20 Hz
+    _, _, details = experiment.evaluate(None, trials, controller=scripted)
+    report = experiment.task.report({k: v[0] for k, v in details.items()})
+    assert report["success_rate"] == report["held_long_rate"] == report["lifted_rate"] == 1.0
+    assert report["long_hold_s"] == 5.0
+    rows = report["by_area"]
+    assert [r["area"] for r in rows] == [0, 1, 2, 3] and all(r["fingers touch %"] == 100.0 for r in rows)
+    assert all(r["arm touch %"] == 0.0 for r in rows)
+    # the scripted grasp goes to each ball: the palms' ends lie as far apart as the areas' centres
+    areas = np.asarray(experiment.task.cfg.areas)
+    assert report["palm_spread_cm"] == pytest.approx(100 * np.max(np.linalg.norm(areas[:, None] - areas[None], axis=2)), abs=2.0)
+    # without the long hold (training trials) the figures are the paper's alone
+    _, _, short = experiment.evaluate(None, {"ball": balls}, controller=scripted)
+    assert "held_long" not in short and "held_long_rate" not in experiment.task.report({k: v[0] for k, v in short.items()})
