@@ -184,14 +184,19 @@ def summary(report: dict) -> str:
                      for k, v in report.items() if not isinstance(v, (list, dict)))
 
 
-def tables(report: dict) -> str:
-    """A report's tables (its values that are lists of rows, e.g. the grasp's by_area), as aligned text."""
+def tables(report: dict, markdown: bool = False) -> str:
+    """A report's tables (its values that are lists of rows, e.g. the grasp's by_area), as aligned
+    text or as markdown."""
     out = []
     for name, rows in report.items():
         if not (isinstance(rows, list) and rows and all(isinstance(r, dict) for r in rows)):
             continue
         head = list(rows[0])
         cells = [head] + [[str(r.get(k, "")) for k in head] for r in rows]
+        if markdown:
+            out += [f"**{name}**", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            out += ["| " + " | ".join(row) + " |" for row in cells[1:]]
+            continue
         widths = [max(len(row[i]) for row in cells) for i in range(len(head))]
         out.append(f"{name}:")
         out += ["  " + "  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in cells]

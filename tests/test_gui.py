@@ -192,6 +192,11 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
         assert "<svg" in bench.drawing.content and "motors:" in bench.status.content
         if kind == "reach_grasp":
             assert set("DTOCQG") <= set(frame.terms) and frame.terms["D"] == 0.0  # D counts from the trial's end
+            bench.pick.value = bench.pick.options[-1]  # a champion: post-evaluated as it is, no selection
+            bench._post_evaluate()
+            shown = bench.evaluated.content
+            assert "**success_rate" in shown and "held_long_rate" in shown and "lifted_rate" in shown
+            assert "| area | trials | success % | held_long % |" in shown  # the by-area table
         bench.live.close()
     finally:
         server.stop()

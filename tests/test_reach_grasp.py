@@ -240,3 +240,17 @@ def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
     # without the long hold (training trials) the figures are the paper's alone
     _, _, short = experiment.evaluate(None, {"ball": balls}, controller=scripted)
     assert "held_long" not in short and "held_long_rate" not in experiment.task.report({k: v[0] for k, v in short.items()})
+
+
+def test_action_test_prints_both_success_figures_and_the_table_by_area(tmp_path):
+    short = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=30", "task.hold_steps=2", "task.post_evaluation_trials=8",
+             "algorithm=cmaes", "algorithm.population=4", "engine.threads=1"]
+    done = run_farsa(short + ["algorithm.generations=1", f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    tested = run_farsa(short + ["action=test", f"test.run={tmp_path / 'run'}", f"hydra.run.dir={tmp_path / 'test'}"], cwd=tmp_path)
+    assert tested.returncode == 0, tested.stderr[-2000:]
+    out = tested.stdout
+    assert "success_rate" in out and "held_long_rate" in out and "long_hold_s 5" in out and "lifted_rate" in out
+    head = next(line for line in out.splitlines() if "success %" in line).split()
+    assert head[:6] == ["area", "trials", "success", "%", "held_long", "%"]
+    assert len([line for line in out.splitlines() if line.split()[:1] in (["0"], ["1"], ["2"], ["3"])]) == 4

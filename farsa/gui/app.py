@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import checkpoint
 from ..errors import FarsaError
+from ..evolution import tables
 from ..rerun import generation_trials, rebuild, select_and_post_evaluate, write_test_log
 from ..runread import RunRecord, log_parts
 from . import network_view
@@ -255,8 +256,11 @@ class Workbench:
         changes = [f"test.run={self.run_dir}", f"individual={self.pick.value}"] + ([f"clamp={clamp}"] if clamp else [])
         write_test_log(out, experiment, changes, self.record, report, picked, clamp)
         headline = self.experiment.task.headline
-        self.evaluated.content = (f"**{headline} {report[headline]:.4g}**, fitness {report['fitness']:.4g} "
-                                  f"({self.describe_changes().split('  ')[0]}); logged in `{out}`")
+        beside = "".join(f", {k} {v:.4g}" for k, v in report.items()
+                         if k.endswith("_rate") and k != headline and isinstance(v, float))  # the stricter measures
+        self.evaluated.content = (f"**{headline} {report[headline]:.4g}**{beside}, fitness {report['fitness']:.4g} "
+                                  f"({self.describe_changes().split('  ')[0]}); logged in `{out}`\n\n"
+                                  + tables(report, markdown=True))
 
 
 def config_table(cfg) -> str:
