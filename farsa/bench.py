@@ -124,6 +124,9 @@ CASES = {
     # the grasp physics at 6 steps of 8.3 ms per 50 ms control step instead of 10 of 5 ms (README: what holds)
     "reach_grasp-dynamic+6-substeps": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
                                         "engine.substeps=6"], 40),
+    # the forearm and wrist as fitted capsules instead of their meshes' convex hulls (the pinch model's shapes)
+    "reach_grasp-dynamic+capsule-forearm": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
+                                             "robot.hull_links=[]"], 40),
     # the wheeled examples, with their own trial counts
     "discrimination-kinematic2d": (["+robot=khepera", "+task=discrimination"], 40),
     "discrimination-dynamic": (["+robot=khepera", "+task=discrimination", "engine=dynamic"], 40),
@@ -290,6 +293,8 @@ COMPARISONS = [
      "reach_grasp-dynamic+early-end", "reach_grasp-dynamic", True),
     ("Grasp physics, 6 steps of 8.3 ms per control step against 10 of 5 ms (no early end in either):",
      "reach_grasp-dynamic+6-substeps", "reach_grasp-dynamic", False),
+    ("Grasp physics with the forearm and wrist as capsules against their convex hulls (the default):",
+     "reach_grasp-dynamic+capsule-forearm", "reach_grasp-dynamic", False),
     ("Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:",
      "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False),
 ]
