@@ -18,7 +18,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from . import registry, schema
-from .config import compose, first_of_sweeps, with_preset
+from .config import compose, first_of_sweeps, typed_overrides, with_preset
 from .errors import FarsaError
 from .evolution import Interrupted
 from .sweep_report import FAILED_JOBS, MARKER
@@ -56,7 +56,7 @@ def _argv_with_preset(argv: list[str]) -> list[str]:
     """argv with +robot=R +task=T replaced by their experiment preset (farsa.config.with_preset)."""
     positions = _override_positions(argv) or []
     flags = [arg for i, arg in enumerate(argv) if i not in positions]
-    return flags + with_preset([argv[i] for i in positions])
+    return flags + typed_overrides(with_preset([argv[i] for i in positions]))
 
 
 def run(cfg: DictConfig) -> int:

@@ -136,6 +136,7 @@ def compose(overrides: list[str] | None = None, validate: bool = True) -> DictCo
         try:
             base = hydra_compose(CONFIG_NAME, overrides=group_lines)
             _check_value_keys(base, user, known)
+            user = [_floats_as_typed(line, base) for line in user]
             cfg = hydra_compose(CONFIG_NAME, overrides=user)
         except MissingConfigException as err:
             raise ConfigKeyError(str(err).splitlines()[0]) from None
@@ -144,6 +145,39 @@ def compose(overrides: list[str] | None = None, validate: bool = True) -> DictCo
     if validate:
         check(cfg)
     return cfg
+
+
+def _floats_as_typed(line: str, base: DictConfig) -> str:
+    """An override of a list or dict of floats with its integers written as floats: OmegaConf refuses
+    an int inside a nested list of floats ([[-0.3, 0], ...]), though a user types it so."""
+    key, _, text = line.partition("=")
+    group, _, rest = key.lstrip("+~").partition(".")
+    kind = schema.GROUP_KINDS.get(group)
+    if not kind or not rest or not text or not isinstance(base.get(group), DictConfig) or "name" not in base[group]:
+        return line
+    try:
+        paths = schema.float_paths(registry.lookup(kind, base[group].name).Config)
+        if rest not in paths:
+            return line
+        [override] = OverridesParser.create().parse_overrides([line])
+    except Exception:  # noqa: BLE001 - a line Hydra cannot parse is left for Hydra to report
+        return line
+    if override.is_sweep_override():
+        return line
+    value = override.value()
+    return f"{key}={schema.override_text(schema.promote_ints(value))}" if isinstance(value, (list, dict)) else line
+
+
+def typed_overrides(overrides: list[str]) -> list[str]:
+    """Overrides (a preset's already chosen) with the integers of float lists written as floats,
+    for Hydra's own composition of a command line (see _floats_as_typed)."""
+    known = groups()
+    group_lines = [o for o in overrides if o.lstrip("+~").partition("=")[0] in known]
+    if GlobalHydra.instance().is_initialized():
+        GlobalHydra.instance().clear()
+    with initialize_config_module(config_module=CONFIG_MODULE, version_base="1.3"):
+        base = hydra_compose(CONFIG_NAME, overrides=first_of_sweeps(group_lines))
+    return [_floats_as_typed(line, base) for line in overrides]
 
 
 def _hydra_message(err: Exception) -> str:
@@ -169,16 +203,27 @@ def check(cfg: DictConfig) -> None:
         if cfg.get(group) is None:
             options = ", ".join(groups().get(group, []))
             raise FarsaError(f"no {group} chosen: add +{group}=<name> (available: {options})")
+    check_ranges(cfg)
     _check_devices(cfg)
 
 
+def check_ranges(cfg: DictConfig) -> None:
+    """Every numeric key against the range its component declares (farsa.ranges)."""
+    top = {f.name: cfg.get(f.name) for f in dataclasses.fields(schema.FarsaConfig) if f.name not in schema.GROUP_KINDS}
+    schema.check_ranges(schema.FarsaConfig, OmegaConf.create(top), "")
+    for group, kind in schema.GROUP_KINDS.items():
+        if cfg.get(group) is not None and cfg[group].get("name"):
+            schema.check_ranges(registry.lookup(kind, cfg[group].name).Config, cfg[group], group)
+
+
 def _check_devices(cfg: DictConfig) -> None:
-    """The task's device entries against their components' schemas, before anything is built."""
+    """The task's device entries against their components' schemas and ranges, before anything is built."""
     task_cls, task_cfg = schema.component_config("task", cfg.task, "task")
     sensors, actuators = task_cls(task_cfg).devices()
     for kind, entries in (("sensor", sensors), ("actuator", actuators)):
         for i, entry in enumerate(entries):
-            schema.component_config(kind, entry, f"{kind}s[{i}]")
+            cls, merged = schema.component_config(kind, entry, f"{kind}s[{i}]")
+            schema.check_ranges(cls.Config, merged, f"task.{kind}s[{i}]")
 
 
 def resolved_yaml(cfg: DictConfig) -> str:

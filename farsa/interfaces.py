@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 
 from .errors import FarsaError, require
+from .ranges import ranged
 
 # -- shared ---------------------------------------------------------------------------
 
@@ -151,9 +152,9 @@ class WorldPart(Component):
 
 @dataclasses.dataclass
 class RobotConfig(ComponentConfig):
-    base_pos: List[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    base_pos: List[float] = ranged(factory=lambda: [0.0, 0.0, 0.0], length=3)
     # start posture in degrees; a joint not listed starts (and, if undriven, stays) at 0
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    posture: Dict[str, float] = ranged(factory=dict, ge=-360, le=360)
 
 
 class Robot(Component, abc.ABC):
@@ -418,9 +419,9 @@ class Network(Component, abc.ABC):
 
 @dataclasses.dataclass
 class TaskConfig(ComponentConfig):
-    control_hz: float = 25.0
+    control_hz: float = ranged(25.0, gt=0, le=10000)
     # start posture (degrees) the task wants, over the robot's own
-    posture: Dict[str, float] = dataclasses.field(default_factory=dict)
+    posture: Dict[str, float] = ranged(factory=dict, ge=-360, le=360)
 
 
 class Task(WorldPart, abc.ABC):
@@ -506,8 +507,8 @@ class Task(WorldPart, abc.ABC):
 
 @dataclasses.dataclass
 class AlgorithmConfig(ComponentConfig):
-    generations: int = 1000
-    weight_range: float = 5.0  # parameters lie in [-weight_range, weight_range]
+    generations: int = ranged(1000, ge=1, le=10**8)
+    weight_range: float = ranged(5.0, gt=0, le=1e6)  # parameters lie in [-weight_range, weight_range]
 
 
 class Algorithm(Component, abc.ABC):

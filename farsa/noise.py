@@ -13,6 +13,7 @@ import numba
 import numpy as np
 
 from .errors import require
+from .ranges import ranged
 
 KINDS = ("none", "uniform", "gaussian")
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -21,7 +22,7 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 @dataclasses.dataclass
 class NoiseConfig:
     kind: str = "none"  # none | uniform | gaussian
-    amount: float = 0.0  # uniform: half-width; gaussian: standard deviation (sensor units, [0, 1])
+    amount: float = ranged(0.0, ge=0, le=1)  # uniform: half-width; gaussian: standard deviation (sensor units, [0, 1])
 
 
 @numba.njit(cache=True)

@@ -19,6 +19,7 @@ from omegaconf import errors as oc_errors
 
 from . import registry
 from .errors import ConfigKeyError, closest
+from .ranges import check_ranges, float_paths, override_text, promote_ints, ranged, undeclared  # noqa: F401 (the schema's API)
 
 GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorithm": "algorithm", "engine": "engine",
               "evaluator": "evaluator"}
@@ -37,20 +38,20 @@ class ReplayConfig:
     # which full trials of the best individual go to <run dir>/replays/ (see farsa/replay.py)
     on_improvement: bool = True  # each generation whose best fitness beats every earlier one
     at_end: bool = True  # the last generation's best
-    every: int = 0  # also every N generations; 0: no
-    trial: int = 0  # which of the generation's trials
+    every: int = ranged(0, ge=0)  # also every N generations; 0: no
+    trial: int = ranged(0, ge=0)  # which of the generation's trials
 
 
 @dataclasses.dataclass
 class SelectionConfig:
     # which genome is post-evaluated at the end of a run and in action=test (see farsa/selection.py)
     parents: bool = True  # re-test the final population's candidates (a GA's parents)
-    champions: int = 20  # and up to this many distinct per-generation champions; with parents=false and 0: the last best
+    champions: int = ranged(20, ge=0, le=10000)  # and up to this many distinct per-generation champions; with parents=false and 0: the last best
 
 
 @dataclasses.dataclass
 class FarsaConfig:
-    seed: int = 1
+    seed: int = ranged(1, ge=0, le=2**32 - 1)
     action: str = "evolve"  # evolve | compile | test
     resume: bool = False
     test: TestConfig = dataclasses.field(default_factory=TestConfig)

@@ -16,6 +16,7 @@ import numpy as np
 from dm_control import mjcf
 
 from farsa.interfaces import Robot, RobotConfig
+from farsa.ranges import ranged
 
 WHEEL_JOINTS = ("left_wheel", "right_wheel")
 CHASSIS_GEOM = "chassis"
@@ -42,7 +43,7 @@ class WheeledBody:
 
 @dataclasses.dataclass
 class WheeledConfig(RobotConfig):
-    colour: Optional[List[float]] = None  # rgba of the body; null: the robot's own
+    colour: Optional[List[float]] = ranged(None, ge=0, le=1, length=4)  # rgba of the body; null: the robot's own
 
 
 def ir_site(index: int) -> str:

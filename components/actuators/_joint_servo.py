@@ -9,16 +9,17 @@ import numba
 import numpy as np
 
 from farsa.interfaces import Actuator, DeviceConfig, Kernel, PerJoint
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class JointServoConfig(DeviceConfig):
     joints: List[str] = dataclasses.field(default_factory=list)
     # clamp per joint, degrees; a joint not listed uses its URDF limits
-    ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
-    max_speed: float = 45.0  # deg/s
-    kp: float = 200.0  # N·m/rad
-    kv: float = 5.0  # N·m·s/rad
+    ranges: Dict[str, List[float]] = ranged(factory=dict, ge=-360, le=360, length=2)
+    max_speed: float = ranged(45.0, gt=0, le=1e6)  # deg/s
+    kp: float = ranged(200.0, gt=0, le=1e6)  # N·m/rad
+    kv: float = ranged(5.0, ge=0, le=1e6)  # N·m·s/rad
 
 
 class JointServo(PerJoint, Actuator):

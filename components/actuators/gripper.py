@@ -14,13 +14,14 @@ import numpy as np
 from farsa.interfaces import Actuator, DeviceConfig
 from farsa.errors import require
 from farsa.registry import register
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class GripperConfig(DeviceConfig):
     name: str = "gripper"
     site: str = "gripper"  # a site on the jaw's body
-    force: float = 20.0  # N of adhesion per contact
+    force: float = ranged(20.0, ge=0, le=1e6)  # N of adhesion per contact
 
 
 @register("actuator", "gripper")

@@ -14,14 +14,15 @@ import numpy as np
 
 from farsa.interfaces import Actuator, DeviceConfig
 from farsa.registry import register
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class HandFlexionConfig(DeviceConfig):
     name: str = "hand_flexion"
-    closure: Dict[str, float] = dataclasses.field(default_factory=dict)  # joint -> full flexion, degrees
-    kp: float = 1.0  # N·m/rad
-    force_limit: float = 0.1  # N·m per joint
+    closure: Dict[str, float] = ranged(factory=dict, ge=0, le=360)  # joint -> full flexion, degrees
+    kp: float = ranged(1.0, gt=0, le=1e6)  # N·m/rad
+    force_limit: float = ranged(0.1, gt=0, le=1e6)  # N·m per joint
 
 
 @register("actuator", "hand_flexion")

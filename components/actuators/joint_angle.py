@@ -14,12 +14,13 @@ import numpy as np
 from farsa.registry import register
 
 from ._joint_servo import JointServo, JointServoConfig, apply_one
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class JointAngleConfig(JointServoConfig):
     name: str = "joint_angle"
-    gain: float = 5.0  # 1/s: velocity per unit angle error
+    gain: float = ranged(5.0, gt=0, le=1e6)  # 1/s: velocity per unit angle error
 
 
 @register("actuator", "joint_angle")

@@ -15,15 +15,16 @@ import numpy as np
 from farsa.interfaces import Actuator, DeviceConfig, PerJoint
 from farsa.errors import FarsaError, require
 from farsa.registry import register
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class WheelsConfig(DeviceConfig):
     name: str = "wheels"
     joints: List[str] = dataclasses.field(default_factory=lambda: ["left_wheel", "right_wheel"])
-    max_speed: float = 0.1  # m/s at the wheel rim
-    time_constant: float = 0.02  # s
-    torque: float = 0.05  # N·m per wheel, at most
+    max_speed: float = ranged(0.1, gt=0, le=1e6)  # m/s at the wheel rim
+    time_constant: float = ranged(0.02, gt=0, le=1e6)  # s
+    torque: float = ranged(0.05, gt=0, le=1e6)  # N·m per wheel, at most
 
 
 def wheel_radius(world, device) -> float:

@@ -24,17 +24,18 @@ from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 from ._bit_genome import generator
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class BackpropConfig(AlgorithmConfig):
     name: str = "backprop"
-    generations: int = 100  # each: new demonstrations on the generation's trials, then `epochs` passes
-    epochs: int = 2
-    batch_size: int = 256  # rows (sensor -> motor pairs) per gradient step
-    learning_rate: float = 2.0
-    momentum: float = 0.9
-    initial_std: float = 0.5  # initial parameters ~ N(0, initial_std)
+    generations: int = ranged(100, ge=1, le=10**8)  # each: new demonstrations on the generation's trials, then `epochs` passes
+    epochs: int = ranged(2, ge=1, le=10**6)
+    batch_size: int = ranged(256, ge=1, le=10**8)  # rows (sensor -> motor pairs) per gradient step
+    learning_rate: float = ranged(2.0, gt=0, le=1e6)
+    momentum: float = ranged(0.9, ge=0, lt=1)
+    initial_std: float = ranged(0.5, ge=0, le=1e6)  # initial parameters ~ N(0, initial_std)
 
 
 @register("algorithm", "backprop")

@@ -26,13 +26,14 @@ from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 from . import _pycma_state
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class CmaesConfig(AlgorithmConfig):
     name: str = "cmaes"
-    population: int = 40
-    sigma0: float = 1.0
+    population: int = ranged(40, ge=2, le=100000)
+    sigma0: float = ranged(1.0, gt=0, le=1e6)
     diagonal: bool = False  # separable CMA-ES (Ros & Hansen 2008): pycma's CMA_diagonal, a diagonal covariance
 
 

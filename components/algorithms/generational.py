@@ -24,15 +24,16 @@ from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 from ._bit_genome import decode, generator, mutate
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class GenerationalConfig(AlgorithmConfig):
     name: str = "generational"
-    generations: int = 1000
-    parents: int = 20  # Evoga's nreproducing
-    offspring: int = 5  # copies per parent: a population of parents x offspring
-    mutation_rate: float = 0.05  # per bit
+    generations: int = ranged(1000, ge=1, le=10**8)
+    parents: int = ranged(20, ge=1, le=10000)  # Evoga's nreproducing
+    offspring: int = ranged(5, ge=1, le=10000)  # copies per parent: a population of parents x offspring
+    mutation_rate: float = ranged(0.05, ge=0, le=1)  # per bit
     elitism: bool = False
 
 

@@ -25,16 +25,17 @@ from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 from ._bit_genome import generator
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class Nsga2Config(AlgorithmConfig):
     name: str = "nsga2"
-    generations: int = 1000
-    population: int = 40  # parents, and children per generation
-    crossover_rate: float = 0.9  # per mating (pymoo's SBX prob)
-    crossover_eta: float = 15.0  # SBX distribution index: larger keeps children nearer their parents
-    mutation_eta: float = 20.0  # polynomial mutation's index; each gene mutates with probability 1/n
+    generations: int = ranged(1000, ge=1, le=10**8)
+    population: int = ranged(40, ge=2, le=100000)  # parents, and children per generation
+    crossover_rate: float = ranged(0.9, ge=0, le=1)  # per mating (pymoo's SBX prob)
+    crossover_eta: float = ranged(15.0, gt=0, le=1e4)  # SBX distribution index: larger keeps children nearer their parents
+    mutation_eta: float = ranged(20.0, gt=0, le=1e4)  # polynomial mutation's index; each gene mutates with probability 1/n
 
 
 def _pymoo():

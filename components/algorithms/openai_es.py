@@ -26,6 +26,7 @@ from farsa.interfaces import AlgorithmConfig
 from farsa.registry import register
 
 from ._gaussian_search import GaussianSearch
+from farsa.ranges import ranged
 
 BETA1, BETA2, ADAM_EPSILON = 0.9, 0.999, 1e-8
 
@@ -33,11 +34,11 @@ BETA1, BETA2, ADAM_EPSILON = 0.9, 0.999, 1e-8
 @dataclasses.dataclass
 class OpenaiEsConfig(AlgorithmConfig):
     name: str = "openai_es"
-    generations: int = 1000
-    samples: int = 20  # mirrored pairs: 2 x samples evaluations per generation (evorobotpy2's sampleSize)
-    noise_std: float = 0.02
-    step_size: float = 0.01  # Adam's
-    weight_decay: float = 0.0
+    generations: int = ranged(1000, ge=1, le=10**8)
+    samples: int = ranged(20, ge=1, le=100000)  # mirrored pairs: 2 x samples evaluations per generation (evorobotpy2's sampleSize)
+    noise_std: float = ranged(0.02, gt=0, le=1e6)
+    step_size: float = ranged(0.01, gt=0, le=1e6)  # Adam's
+    weight_decay: float = ranged(0.0, ge=0, le=1e6)
 
 
 def centred_ranks(fitness: np.ndarray) -> np.ndarray:

@@ -30,16 +30,17 @@ from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
 from ._bit_genome import decode, generator, mutate
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class SteadyStateConfig(AlgorithmConfig):
     name: str = "steady_state"
-    generations: int = 5000
-    parents: int = 20
-    mutation_rate: float = 0.05  # per bit, once the schedule has decayed to it
-    initial_mutation_rate: float = 0.5  # FARSA's: the first generation flips half the bits
-    mutation_decay: float = 0.01  # per generation: 0.05 from generation 45
+    generations: int = ranged(5000, ge=1, le=10**8)
+    parents: int = ranged(20, ge=1, le=10000)
+    mutation_rate: float = ranged(0.05, ge=0, le=1)  # per bit, once the schedule has decayed to it
+    initial_mutation_rate: float = ranged(0.5, ge=0, le=1)  # FARSA's: the first generation flips half the bits
+    mutation_decay: float = ranged(0.01, ge=0, le=1)  # per generation: 0.05 from generation 45
     average_parent_fitness: bool = True
 
 

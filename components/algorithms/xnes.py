@@ -25,16 +25,17 @@ from farsa.interfaces import AlgorithmConfig
 from farsa.registry import register
 
 from ._gaussian_search import GaussianSearch
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class XnesConfig(AlgorithmConfig):
     name: str = "xnes"
-    generations: int = 1000
-    population: int = 0  # 0: the paper's 4 + floor(3 ln d)
-    sigma0: float = 1.0
-    centre_rate: float = 1.0  # eta_mu
-    scale_rate: float = 0.0  # eta_sigma = eta_B; 0: the paper's 3 (3 + ln d) / (5 d sqrt d)
+    generations: int = ranged(1000, ge=1, le=10**8)
+    population: int = ranged(0, ge=0, le=100000)  # 0: the paper's 4 + floor(3 ln d)
+    sigma0: float = ranged(1.0, gt=0, le=1e6)
+    centre_rate: float = ranged(1.0, gt=0, le=1e6)  # eta_mu
+    scale_rate: float = ranged(0.0, ge=0, le=1e6)  # eta_sigma = eta_B; 0: the paper's 3 (3 + ln d) / (5 d sqrt d)
 
 
 def symmetric_expm(m: np.ndarray) -> np.ndarray:

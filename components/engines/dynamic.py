@@ -20,6 +20,7 @@ from farsa.interfaces import ComponentConfig, Engine, Simulation
 from farsa.registry import register
 
 from ._batch import running
+from farsa.ranges import ranged
 
 
 # MuJoCo's warnings that a simulation has gone numerically bad (NaN, Inf or huge values)
@@ -30,12 +31,12 @@ UNSTABLE_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.m
 @dataclasses.dataclass
 class DynamicEngineConfig(ComponentConfig):
     name: str = "dynamic"
-    timestep: float = 0.005  # s; 5 ms is stable for the iCub servos and the grasp contacts
-    substeps: Optional[int] = None  # physics steps per control step; set, it gives the timestep (control period / substeps)
-    threads: int = 0  # 0: every core
+    timestep: float = ranged(0.005, gt=0, le=1)  # s; 5 ms is stable for the iCub servos and the grasp contacts
+    substeps: Optional[int] = ranged(None, ge=1, le=100000)  # physics steps per control step; set, it gives the timestep (control period / substeps)
+    threads: int = ranged(0, ge=0, le=1024)  # 0: every core
     integrator: str = "implicitfast"
     cone: str = "elliptic"
-    impratio: float = 10.0
+    impratio: float = ranged(10.0, gt=0, le=1e6)
 
 
 @register("engine", "dynamic")

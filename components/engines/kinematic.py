@@ -30,12 +30,13 @@ from farsa.interfaces import ComponentConfig, Engine
 from farsa.registry import register
 
 from ._batch import ArraySimulation, numba_threads, running
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class KinematicEngineConfig(ComponentConfig):
     name: str = "kinematic"
-    threads: int = 0  # 0: every core
+    threads: int = ranged(0, ge=0, le=1024)  # 0: every core
     fused: bool = True  # whole trials in one compiled loop where every part has a kernel
 
 

@@ -27,13 +27,14 @@ from farsa.interfaces import ComponentConfig, Engine
 from farsa.registry import register
 
 from ._batch import ArraySimulation, numba_threads, running
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class Kinematic2dEngineConfig(ComponentConfig):
     name: str = "kinematic2d"
-    timestep: float = 0.05  # s, the longest substep (arcs are exact: it only paces the collision checks)
-    threads: int = 0  # 0: every core
+    timestep: float = ranged(0.05, gt=0, le=1)  # s, the longest substep (arcs are exact: it only paces the collision checks)
+    threads: int = ranged(0, ge=0, le=1024)  # 0: every core
 
 
 def _yaw(mat: np.ndarray) -> float:

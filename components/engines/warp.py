@@ -24,6 +24,7 @@ from farsa.interfaces import Simulation
 from farsa.registry import register
 
 from .dynamic import DynamicEngine, DynamicEngineConfig
+from farsa.ranges import ranged
 
 
 def _warp():
@@ -41,8 +42,8 @@ def _warp():
 class WarpEngineConfig(DynamicEngineConfig):
     name: str = "warp"
     device: Optional[str] = None  # null: the first CUDA GPU; "cpu": warp's CPU backend (slow; for checks)
-    nconmax: Optional[int] = None  # contacts per world (null: two per geom, at least 48)
-    njmax: Optional[int] = None  # constraint rows per world (null: room for nconmax contacts and every joint limit)
+    nconmax: Optional[int] = ranged(None, ge=1, le=10**7)  # contacts per world (null: two per geom, at least 48)
+    njmax: Optional[int] = ranged(None, ge=1, le=10**7)  # constraint rows per world (null: room for nconmax contacts and every joint limit)
     deterministic: bool = True  # MuJoCo Warp's DeterminismType.ALL: the same seed repeats on one GPU
 
 

@@ -29,6 +29,7 @@ from omegaconf import OmegaConf
 from farsa.errors import FarsaError, require
 from farsa.interfaces import Evaluator, EvaluatorConfig
 from farsa.registry import register
+from farsa.ranges import ranged
 
 log = logging.getLogger("farsa")
 
@@ -37,10 +38,10 @@ log = logging.getLogger("farsa")
 class RayEvaluatorConfig(EvaluatorConfig):
     name: str = "ray"
     address: Optional[str] = None  # null: start a Ray of our own on this machine; auto or host:port: join that cluster
-    workers: int = 2  # actors, each compiling the experiment once
-    cpus_per_worker: int = 1  # Ray CPUs per actor, and its engine.threads
-    restarts: int = 3  # times Ray restarts a dead actor (max_restarts)
-    retries: int = 3  # times one slice is sent again after its worker died
+    workers: int = ranged(2, ge=1, le=4096)  # actors, each compiling the experiment once
+    cpus_per_worker: int = ranged(1, ge=1, le=1024)  # Ray CPUs per actor, and its engine.threads
+    restarts: int = ranged(3, ge=0, le=1000)  # times Ray restarts a dead actor (max_restarts)
+    retries: int = ranged(3, ge=0, le=1000)  # times one slice is sent again after its worker died
 
 
 def _ray(own: bool = False):

@@ -28,6 +28,7 @@ from ..neurons.logistic import logistic, logistic_one
 from . import _hebbian as hebbian
 from . import _parameter_blocks as parameter_blocks
 from ._neuron_clamps import NeuronClamps
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
@@ -41,7 +42,7 @@ class CircuitConfig:
 @dataclasses.dataclass
 class LayeredConfig(ComponentConfig):
     name: str = "layered"
-    hidden: int = 4
+    hidden: int = ranged(4, ge=0, le=10000)
     neuron: str = "logistic"  # the hidden neurons' type, from the neuron registry
     motor_neuron: str = "logistic"  # the evolved motors' type (a circuit's motors stay logistic)
     # Evonet's connection options: hidden -> hidden and motor -> motor from the previous step,
@@ -55,10 +56,10 @@ class LayeredConfig(ComponentConfig):
     # (components/networks/_hebbian.py): none | hebbian, by the rule hebb | oja | abcd
     plasticity: str = "none"
     hebbian_rule: str = "abcd"
-    max_learning_rate: float = 0.1
+    max_learning_rate: float = ranged(0.1, ge=0, le=100)
     # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
     # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
-    frozen: Dict[str, float] = dataclasses.field(default_factory=dict)
+    frozen: Dict[str, float] = ranged(factory=dict, ge=-1e6, le=1e6)
     circuits: List[CircuitConfig] = dataclasses.field(default_factory=list)
     # lesions and clamps: neuron label ("sensor.0", "hidden.2", "motor.1") -> its output, fixed
     clamp: Any = None  # Any: OmegaConf cannot merge a dict into a None typed dict

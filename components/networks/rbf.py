@@ -24,6 +24,7 @@ from farsa.interfaces import ComponentConfig, Network
 from . import _parameter_blocks as parameter_blocks
 from ._neuron_clamps import NeuronClamps
 from ..neurons.logistic import logistic
+from farsa.ranges import ranged
 
 PARAMETER_RANGE = 5.0
 
@@ -31,11 +32,11 @@ PARAMETER_RANGE = 5.0
 @dataclasses.dataclass
 class RbfConfig(ComponentConfig):
     name: str = "rbf"
-    units: int = 8
+    units: int = ranged(8, ge=1, le=10000)
     centres: str = "evolved"  # evolved | fixed
     widths: str = "evolved"  # evolved | fixed
-    width: float = 0.5  # the fixed width, or the widest an evolved one gets (sensor units)
-    seed: int = 0  # where fixed centres lie
+    width: float = ranged(0.5, gt=0, le=1e6)  # the fixed width, or the widest an evolved one gets (sensor units)
+    seed: int = ranged(0, ge=0, lt=2**63)  # where fixed centres lie
     clamp: Any = None  # lesions and clamps, as the layered network's: {hidden.2: 0}
 
 

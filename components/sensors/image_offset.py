@@ -20,6 +20,7 @@ import numpy as np
 from farsa.errors import require
 from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
@@ -28,7 +29,7 @@ class ImageOffsetConfig(DeviceConfig):
     camera: str = "eye"
     point: str = "ball"  # a site
     reference: str = "centre"  # "centre", or a site whose image the offset is taken from
-    half_span: Optional[float] = None  # the offset mapped onto [0, 1] is +-half_span; None: 1 (centre) or 2 (site)
+    half_span: Optional[float] = ranged(None, gt=0, le=1e6)  # the offset mapped onto [0, 1] is +-half_span; None: 1 (centre) or 2 (site)
 
 
 @register("sensor", "image_offset")

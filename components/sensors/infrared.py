@@ -22,17 +22,18 @@ from farsa.errors import require
 from farsa.registry import register
 
 from ._planar import PlanarSensorConfig, SiteSensor
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class InfraredConfig(PlanarSensorConfig):
     name: str = "infrared"
     sites: List[str] = dataclasses.field(default_factory=list)  # IR sites of the robot (ir0, ir1, ...)
-    range: float = 0.05  # m: no response beyond
-    saturation: float = 0.005  # m: full response closer than this
-    offset: float = 0.005  # m: softens the inverse square near the sensor
-    rays: int = 3
-    aperture: float = 40.0  # degrees, the cone the rays span
+    range: float = ranged(0.05, gt=0, le=100)  # m: no response beyond
+    saturation: float = ranged(0.005, ge=0, le=100)  # m: full response closer than this
+    offset: float = ranged(0.005, ge=0, le=100)  # m: softens the inverse square near the sensor
+    rays: int = ranged(3, ge=1, le=1000)
+    aperture: float = ranged(40.0, ge=0, le=360)  # degrees, the cone the rays span
 
 
 @numba.njit(cache=True)

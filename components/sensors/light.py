@@ -23,13 +23,14 @@ from farsa.errors import FarsaError, require
 from farsa.registry import register
 
 from ._planar import PlanarSensorConfig, SiteSensor, poses
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class LightConfig(PlanarSensorConfig):
     name: str = "light"
     sites: List[str] = dataclasses.field(default_factory=list)  # sensor sites of the robot (ir0, ir1, ...)
-    half_distance: float = 0.3  # m: a lamp straight ahead this far away reads 0.5
+    half_distance: float = ranged(0.3, gt=0, le=1000)  # m: a lamp straight ahead this far away reads 0.5
 
 
 def sensor_frames(world, sites: list[str]) -> tuple[np.ndarray, np.ndarray]:

@@ -20,6 +20,7 @@ from farsa.registry import register
 
 from ..actuators.leds import COLOURS as CHANNELS
 from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
+from farsa.ranges import ranged
 
 
 
@@ -27,9 +28,9 @@ from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
 class LinearCameraConfig(PlanarSensorConfig):
     name: str = "linear_camera"
     site: str = "camera"
-    sectors: int = 8
-    fov: float = 56.0  # degrees
-    range: float = 1.0  # m
+    sectors: int = ranged(8, ge=1, le=10000)
+    fov: float = ranged(56.0, gt=0, le=360)  # degrees
+    range: float = ranged(1.0, gt=0, le=1000)  # m
 
 
 def cylinders(model: mujoco.MjModel) -> list[tuple[int, int, float, np.ndarray]]:

@@ -15,6 +15,7 @@ import numpy as np
 from farsa.interfaces import DeviceConfig, Kernel, Sensor
 from farsa.errors import FarsaError
 from farsa.registry import register
+from farsa.ranges import ranged
 
 AXES = ("x", "y", "z")
 
@@ -26,7 +27,7 @@ class RelativePositionConfig(DeviceConfig):
     origin: str = "base"  # a site, or "base": the robot's root frame
     # [[x, y, z] low, [x, y, z] high] offsets in metres that map to 0 and 1 (clipped);
     # null: the bounding box of the task's reachable targets, seen from the origin
-    bounds: Optional[List[List[float]]] = None
+    bounds: Optional[List[List[float]]] = ranged(None, rows=2)
 
 
 @register("sensor", "relative_position")

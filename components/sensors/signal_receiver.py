@@ -15,13 +15,14 @@ from farsa.errors import require
 from farsa.registry import register
 
 from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class SignalReceiverConfig(PlanarSensorConfig):
     name: str = "signal_receiver"
-    sectors: int = 4
-    range: float = 1.0  # m
+    sectors: int = ranged(4, ge=1, le=10000)
+    range: float = ranged(1.0, gt=0, le=1000)  # m
 
 
 @register("sensor", "signal_receiver")

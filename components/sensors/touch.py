@@ -13,13 +13,14 @@ import numpy as np
 
 from farsa.interfaces import DeviceConfig, PerSite, Sensor
 from farsa.registry import register
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class TouchConfig(DeviceConfig):
     name: str = "touch"
     sites: List[str] = dataclasses.field(default_factory=list)
-    threshold: float = 0.01  # N
+    threshold: float = ranged(0.01, ge=0, le=1e6)  # N
 
 
 @register("sensor", "touch")

@@ -17,13 +17,14 @@ from farsa.errors import require
 from farsa.registry import register
 
 from ._planar import PlanarSensor, PlanarSensorConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class TractionConfig(PlanarSensorConfig):
     name: str = "traction"
     joints: List[str] = dataclasses.field(default_factory=lambda: ["left_wheel", "right_wheel"])
-    max_force: float = 5.0  # N
+    max_force: float = ranged(5.0, gt=0, le=1e6)  # N
 
 
 @register("sensor", "traction")

@@ -12,13 +12,14 @@ from farsa.registry import register
 
 from ..actuators.wheels import wheel_radius
 from ._planar import PlanarSensor, PlanarSensorConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class WheelSpeedConfig(PlanarSensorConfig):
     name: str = "wheel_speed"
     joints: List[str] = dataclasses.field(default_factory=lambda: ["left_wheel", "right_wheel"])
-    max_speed: float = 0.1  # m/s
+    max_speed: float = ranged(0.1, gt=0, le=1e6)  # m/s
 
 
 @register("sensor", "wheel_speed")

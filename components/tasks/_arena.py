@@ -18,22 +18,23 @@ from farsa.interfaces import Task, TaskConfig, Team
 from farsa.errors import FarsaError, require
 
 from ..sensors._planar import free_joint_adr
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class ArenaTaskConfig(TaskConfig):
-    control_hz: float = 10.0
-    duration_s: float = 30.0
-    trials: int = 8
-    post_evaluation_trials: int = 20
-    robots: int = 1  # robots per world, each with the same network (clones of one genome)
+    control_hz: float = ranged(10.0, gt=0, le=10000)
+    duration_s: float = ranged(30.0, gt=0, le=86400)
+    trials: int = ranged(8, ge=1, le=100000)
+    post_evaluation_trials: int = ranged(20, ge=1, le=100000)
+    robots: int = ranged(1, ge=1, le=64)  # robots per world, each with the same network (clones of one genome)
     heterogeneous: bool = False  # true: each robot of a world has its own network (the genome holds N)
-    lamps: List[List[float]] = dataclasses.field(default_factory=list)  # [x, y, z] of each lamp (light sensors)
-    arena_side: float = 0.6  # m, inside the walls
-    wall_height: float = 0.05
-    wall_thickness: float = 0.01
-    collision_margin: float = 0.002  # m: closer than this to a wall or prop counts as a collision
-    start_clearance: float = 0.1  # m at least between bodies at a trial's start (none starts at its goal)
+    lamps: List[List[float]] = ranged(factory=list, rows=3)  # [x, y, z] of each lamp (light sensors)
+    arena_side: float = ranged(0.6, gt=0, le=100)  # m, inside the walls
+    wall_height: float = ranged(0.05, gt=0, le=10)
+    wall_thickness: float = ranged(0.01, gt=0, le=10)
+    collision_margin: float = ranged(0.002, ge=0, le=1)  # m: closer than this to a wall or prop counts as a collision
+    start_clearance: float = ranged(0.1, ge=0, le=100)  # m at least between bodies at a trial's start (none starts at its goal)
     sensors: List[Any] = dataclasses.field(default_factory=list)
     actuators: List[Any] = dataclasses.field(default_factory=list)
 

@@ -20,14 +20,15 @@ from farsa.registry import register
 
 from ..sensors._planar import poses
 from ._arena import ArenaTask, ArenaTaskConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class AggregationConfig(ArenaTaskConfig):
     name: str = "aggregation"
-    robots: int = 4
-    scored_fraction: float = 0.25
-    nest_radius: float = 0.3  # m: a dark disc at the centre, a cue the ground sensors see; 0: none
+    robots: int = ranged(4, ge=1, le=64)
+    scored_fraction: float = ranged(0.25, gt=0, le=1)
+    nest_radius: float = ranged(0.3, ge=0, le=10)  # m: a dark disc at the centre, a cue the ground sensors see; 0: none
 
 
 @register("task", "aggregation")

@@ -18,12 +18,13 @@ from farsa.errors import require
 from farsa.registry import register
 
 from ._arena import ArenaTask, ArenaTaskConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class AssemblyConfig(ArenaTaskConfig):
     name: str = "assembly"
-    robots: int = 2
+    robots: int = ranged(2, ge=1, le=64)
     jaw_body: str = "gripper"  # the robot's body that grips
     robot_body: str = "base"  # the robot's root body: what another robot grips
 

@@ -18,14 +18,15 @@ import numpy as np
 from farsa.registry import register
 
 from ._arena import ArenaTask, ArenaTaskConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class DiscriminationConfig(ArenaTaskConfig):
     name: str = "discrimination"
-    cylinder_radius: float = 0.0125  # m
-    cylinder_rgba: List[float] = dataclasses.field(default_factory=lambda: [0.9, 0.9, 0.2, 1.0])
-    near: float = 0.05  # m between the robot's body and the cylinder's
+    cylinder_radius: float = ranged(0.0125, gt=0, le=10)  # m
+    cylinder_rgba: List[float] = ranged(factory=lambda: [0.9, 0.9, 0.2, 1.0], ge=0, le=1, length=4)
+    near: float = ranged(0.05, ge=0, le=100)  # m between the robot's body and the cylinder's
 
 
 @register("task", "discrimination")

@@ -21,14 +21,15 @@ import numpy as np
 from farsa.registry import register
 
 from ._arena import ArenaTask, ArenaTaskConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class ObstacleAvoidanceConfig(ArenaTaskConfig):
     name: str = "obstacle_avoidance"
-    obstacles: int = 4
-    obstacle_radius: float = 0.04  # m
-    obstacle_rgba: List[float] = dataclasses.field(default_factory=lambda: [0.8, 0.3, 0.2, 1.0])
+    obstacles: int = ranged(4, ge=0, le=1000)
+    obstacle_radius: float = ranged(0.04, gt=0, le=10)  # m
+    obstacle_rgba: List[float] = ranged(factory=lambda: [0.8, 0.3, 0.2, 1.0], ge=0, le=1, length=4)
 
 
 @register("task", "obstacle_avoidance")

@@ -17,12 +17,13 @@ from farsa.registry import register
 
 from ..sensors._planar import poses
 from ._arena import ArenaTask, ArenaTaskConfig
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
 class PhototaxisConfig(ArenaTaskConfig):
     name: str = "phototaxis"
-    near: float = 0.1  # m from the lamp's foot to the robot's centre
+    near: float = ranged(0.1, ge=0, le=100)  # m from the lamp's foot to the robot's centre
 
 
 @register("task", "phototaxis")

@@ -22,24 +22,25 @@ import numpy as np
 from farsa.interfaces import Kernel, Task, TaskConfig
 from farsa.errors import FarsaError, closest, require
 from farsa.registry import register
+from farsa.ranges import ranged
 
 ENCODINGS = ("steady", "unsteady")
 
 
 @dataclasses.dataclass
 class IncrementalConfig:
-    start: float = 0.05  # m
-    shrink: float = 0.2  # fraction removed after a generation that passes
-    mean_trial_fitness_above: float = 0.6
-    zero_below: float = 0.01  # m
+    start: float = ranged(0.05, gt=0, le=10)  # m
+    shrink: float = ranged(0.2, ge=0, lt=1)  # fraction removed after a generation that passes
+    mean_trial_fitness_above: float = ranged(0.6, ge=0, le=1)
+    zero_below: float = ranged(0.01, ge=0, le=10)  # m
 
 
 @dataclasses.dataclass
 class SettleConfig:
     # a trial ends once every driven joint has moved slower than speed for `steps` control
     # steps in a row ("up to 17.5 s" in the paper); steps: 0 runs every trial to the end
-    speed: float = 0.1  # deg/s
-    steps: int = 10
+    speed: float = ranged(0.1, ge=0, le=10000)  # deg/s
+    steps: int = ranged(10, ge=1, le=100000)
 
 
 @dataclasses.dataclass
@@ -47,17 +48,17 @@ class ReachConfig(TaskConfig):
     name: str = "reach"
     encoding: str = "unsteady"  # steady | unsteady
     incremental: bool = False
-    trials: int = 400
-    duration_s: float = 17.5
+    trials: int = ranged(400, ge=1, le=100000)
+    duration_s: float = ranged(17.5, gt=0, le=86400)
     crowding: str = "euclidean"  # euclidean | per_axis: how the training subset is spread
-    jitter_diameter: float = 0.02  # m
-    distance_scale: float = 0.04  # m, eq. 2
-    success_distance: float = 0.05  # m, post-evaluation
+    jitter_diameter: float = ranged(0.02, ge=0, le=1)  # m
+    distance_scale: float = ranged(0.04, gt=0, le=10)  # m, eq. 2
+    success_distance: float = ranged(0.05, gt=0, le=10)  # m, post-evaluation
     hand_site: str = "l_palm"
     # Table 1: the angles (degrees) whose combinations give the reachable targets
-    grid: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
+    grid: Dict[str, List[float]] = ranged(factory=dict, length=2)
     # clamp (degrees) that the actuators use, by interpolation from the task's YAML
-    joint_ranges: Dict[str, List[float]] = dataclasses.field(default_factory=dict)
+    joint_ranges: Dict[str, List[float]] = ranged(factory=dict, ge=-360, le=360, length=2)
     incremental_threshold: IncrementalConfig = dataclasses.field(default_factory=IncrementalConfig)
     settle: SettleConfig = dataclasses.field(default_factory=SettleConfig)
     encodings: Dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> {sensors, actuators}

@@ -33,44 +33,45 @@ import numpy as np
 from farsa.interfaces import Task, TaskConfig
 from farsa.errors import FarsaError, require
 from farsa.registry import register
+from farsa.ranges import ranged
 
 COMPONENTS = ("D", "T", "O", "C", "Q", "G")
 
 
 @dataclasses.dataclass
 class CurriculumConfig:
-    trials: List[int] = dataclasses.field(default_factory=lambda: [4, 8, 12, 16, 20, 24, 28])
+    trials: List[int] = ranged(factory=lambda: [4, 8, 12, 16, 20, 24, 28], ge=1, le=100000)
     # success rate an individual must reach to move from trials[i] to trials[i + 1]
-    advance_at: List[float] = dataclasses.field(default_factory=lambda: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
+    advance_at: List[float] = ranged(factory=lambda: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0], ge=0, le=1)
 
 
 @dataclasses.dataclass
 class ReachGraspConfig(TaskConfig):
     name: str = "reach_grasp"
-    trial_steps: int = 300
-    hold_steps: int = 10  # with the table removed
-    long_hold_steps: int = 100  # the post-evaluation's stricter test: still held 5 s after the table went
-    post_evaluation_trials: int = 100
-    ball_radius: float = 0.03  # m
-    ball_mass: float = 0.05  # kg
+    trial_steps: int = ranged(300, ge=1, le=1000000)
+    hold_steps: int = ranged(10, ge=0, le=100000)  # with the table removed
+    long_hold_steps: int = ranged(100, ge=0, le=100000)  # the post-evaluation's stricter test: still held 5 s after the table went
+    post_evaluation_trials: int = ranged(100, ge=1, le=100000)
+    ball_radius: float = ranged(0.03, gt=0, le=1)  # m
+    ball_mass: float = ranged(0.05, gt=0, le=100)  # kg
     # sliding, torsional, rolling friction of the ball and of the table; the hand's own
     # (robot.hand_friction, at a higher priority) rules the hand's contacts with the ball
-    ball_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
-    table_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
-    table_top: float = -0.05  # m, in the robot's root frame
-    table_centre: List[float] = dataclasses.field(default_factory=lambda: [-0.36, 0.0])
-    table_half_size: List[float] = dataclasses.field(default_factory=lambda: [0.18, 0.2, 0.02])
+    ball_friction: List[float] = ranged(factory=lambda: [1.0, 0.005, 0.0001], ge=0, le=10, length=3)
+    table_friction: List[float] = ranged(factory=lambda: [1.0, 0.005, 0.0001], ge=0, le=10, length=3)
+    table_top: float = ranged(-0.05, ge=-10, le=10)  # m, in the robot's root frame
+    table_centre: List[float] = ranged(factory=lambda: [-0.36, 0.0], ge=-10, le=10, length=2)
+    table_half_size: List[float] = ranged(factory=lambda: [0.18, 0.2, 0.02], gt=0, le=10, length=3)
     # centres of the four ball areas: 25 and 35 cm ahead, and 10 cm left and right at 30 cm
-    areas: List[List[float]] = dataclasses.field(default_factory=lambda: [[-0.25, 0.0], [-0.35, 0.0], [-0.30, -0.10], [-0.30, 0.10]])
-    area_side: float = 0.04
+    areas: List[List[float]] = ranged(factory=lambda: [[-0.25, 0.0], [-0.35, 0.0], [-0.30, -0.10], [-0.30, 0.10]], ge=-10, le=10, rows=2)
+    area_side: float = ranged(0.04, ge=0, le=10)
     hand_site: str = "r_palm"
     palm_geom: str = "r_palm_geom"
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
-    success_drop: float = 0.05  # m: a held ball has fallen less than this after the table went
+    success_drop: float = ranged(0.05, gt=0, le=10)  # m: a held ball has fallen less than this after the table went
     # a ball is lost (its trial ends early) once this far below its start (off the table: G and
     # success are 0 whatever follows), or this far beyond the ball areas' squares on the table
-    lost_drop: float = 0.1  # m
-    lost_beyond: float = 0.15  # m
+    lost_drop: float = ranged(0.1, gt=0, le=100)  # m
+    lost_beyond: float = ranged(0.15, gt=0, le=100)  # m
     end_lost_trials: bool = True
     curriculum: CurriculumConfig = dataclasses.field(default_factory=CurriculumConfig)
     sensors: List[Any] = dataclasses.field(default_factory=list)

@@ -14,6 +14,7 @@ from farsa.interfaces import Robot, RobotConfig
 from farsa.registry import register
 
 from . import constants, hand, model_builder
+from farsa.ranges import ranged
 
 
 @dataclasses.dataclass
@@ -25,8 +26,8 @@ class IcubConfig(RobotConfig):
     # links that collide as their mesh's convex hull instead of a fitted capsule ([]: capsules only)
     hull_links: List[str] = dataclasses.field(default_factory=lambda: ["r_forearm", "r_wrist_1"])
     # sliding, torsional, rolling friction; the hand's geoms have priority, so theirs rules their contacts
-    hand_friction: List[float] = dataclasses.field(default_factory=lambda: [1.5, 0.02, 0.0001])
-    link_friction: List[float] = dataclasses.field(default_factory=lambda: [1.0, 0.005, 0.0001])
+    hand_friction: List[float] = ranged(factory=lambda: [1.5, 0.02, 0.0001], ge=0, le=10, length=3)
+    link_friction: List[float] = ranged(factory=lambda: [1.0, 0.005, 0.0001], ge=0, le=10, length=3)
 
 
 def add_eye_camera(robot: mjcf.RootElement, xml: str) -> None:
