@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 import pathlib
 import shutil
 import sys
@@ -217,6 +218,36 @@ def _check_resume_target(overrides: list[str]) -> None:
         raise FarsaError(f"nothing to resume at {given[0]}: no {NAME} there")
 
 
+MIN_FREE_BYTES = 64 * 2**20  # a run's log, checkpoint and replays need room: refuse to start with less
+
+
+def _check_output_dir(overrides: list[str], multirun: bool) -> None:
+    """Before Hydra makes any dir: the disk that will hold the run dir must take a file and have room."""
+    import errno
+    import tempfile
+
+    key = "hydra.sweep.dir=" if multirun else "hydra.run.dir="
+    given = [o.split("=", 1)[1] for o in overrides if o.startswith(key)]
+    target = pathlib.Path(given[0] if given else "outputs").absolute()
+    existing = next(p for p in (target, *target.parents) if p.exists())
+    option = key.rstrip("=")
+    if not existing.is_dir():
+        raise FarsaError(f"{option}={target}: {existing} is a file, not a directory")
+    try:
+        with tempfile.TemporaryFile(dir=existing) as probe:
+            probe.write(b"farsa" * 1024)
+            probe.flush()
+            os.fsync(probe.fileno())
+        free = shutil.disk_usage(existing).free
+    except OSError as err:
+        reason = {errno.EROFS: "the disk is read-only", errno.ENOSPC: "the disk is full",
+                  errno.EACCES: "no permission to write there"}.get(err.errno, err.strerror)
+        raise FarsaError(f"cannot write the run dir {target}: {reason} ({existing}); give {option}=<a writable dir>") from None
+    if free < MIN_FREE_BYTES:
+        raise FarsaError(f"cannot write the run dir {target}: {free // 2**20} MiB free on its disk ({existing}), farsa wants "
+                         f"{MIN_FREE_BYTES // 2**20} MiB; free some, or give {option}=<a dir on another disk>")
+
+
 def main() -> None:
     argv = sys.argv[1:]
     overrides = _user_overrides(argv)
@@ -227,6 +258,8 @@ def main() -> None:
             cfg = compose(first_of_sweeps(overrides))  # fail fast, with one clear line
             if cfg.resume:
                 _check_resume_target(overrides)
+            if cfg.action != "compile":
+                _check_output_dir(overrides, multirun=bool({"-m", "--multirun"} & set(argv)))
             sys.argv = sys.argv[:1] + _argv_with_preset(argv)
     except FarsaError as err:
         print(f"farsa: error: {err}", file=sys.stderr)

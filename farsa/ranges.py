@@ -32,10 +32,13 @@ class Range:
                 and (self.le is None or value <= self.le) and (self.lt is None or value < self.lt))
 
     def text(self) -> str:
-        bounds = [f"{sign} {bound:,}" if float(bound).is_integer() and abs(bound) >= 1e5 else f"{sign} {bound:g}" for sign, bound in ((">=", self.ge), (">", self.gt), ("<=", self.le), ("<", self.lt))
+        bounds = [f"{sign} {int(bound):,}" if float(bound).is_integer() and abs(bound) >= 1e5 else f"{sign} {bound:g}" for sign, bound in ((">=", self.ge), (">", self.gt), ("<=", self.le), ("<", self.lt))
                   if bound is not None]
         rule = " and ".join(bounds) or "a finite number"
-        shape = (f"{self.length} values" if self.length else "") + (f" of {self.rows}" if self.rows else "")
+        if self.rows:
+            shape = f"{self.length} rows of {self.rows} values" if self.length else f"rows of {self.rows} values"
+        else:
+            shape = f"{self.length} values" if self.length else ""
         return f"{shape}, each {rule}" if shape else rule
 
 

@@ -88,7 +88,36 @@ def listing() -> str:
     return "\n".join(lines)
 
 
+def key_listing() -> str:
+    """Every registered component with each key of its Config: type, default and declared range."""
+    import dataclasses
+    import typing
+
+    def keys(config_cls, prefix=""):
+        hints = typing.get_type_hints(config_cls)
+        for field in dataclasses.fields(config_cls):
+            hint = hints[field.name]
+            if dataclasses.is_dataclass(hint):
+                yield from keys(hint, f"{prefix}{field.name}.")
+                continue
+            default = field.default if field.default is not dataclasses.MISSING else (
+                field.default_factory() if field.default_factory is not dataclasses.MISSING else "(required)")
+            rule = field.metadata.get("range")
+            shown = hint.__name__ if isinstance(hint, type) else str(hint).replace("typing.", "")
+            yield f"      {prefix}{field.name}: {shown} = {default!r}" + (f"  ({rule.text()})" if rule else "")
+
+    lines = []
+    for kind in KINDS:
+        lines.append(f"{kind}:")
+        for name in available(kind):
+            lines.append(f"  {name}")
+            lines += [k for k in keys(_components[kind][name].Config) if not k.startswith("      name:")]
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":  # components register into farsa.registry, not into this __main__ copy
+    import sys
+
     from farsa import registry
 
-    print(registry.listing())
+    print(registry.key_listing() if "--keys" in sys.argv[1:] else registry.listing())

@@ -32,10 +32,10 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
          "task 'reach' needs joints that robot 'icub' lacks: l_wrist_twist"),
         ("task.encoding=stedy", "unknown task.encoding 'stedy' (did you mean 'steady'?)"),
         ("action=evolv", "unknown action 'evolv' (did you mean 'evolve'?)"),
-        ("algorithm.parents=-20", "algorithm.parents must be at least 1, got -20"),
-        ("algorithm.mutation_rate=1.5", "algorithm.mutation_rate must be a probability in [0, 1], got 1.5"),
-        ("task.trials=0", "task.trials must be positive, got 0"),
-        ("algorithm=cmaes algorithm.population=0", "algorithm.population must be at least 2, got 0"),
+        ("algorithm.parents=-20", "algorithm.parents must be >= 1 and <= 10000, got -20"),
+        ("algorithm.mutation_rate=1.5", "algorithm.mutation_rate must be >= 0 and <= 1, got 1.5"),
+        ("task.trials=0", "task.trials must be >= 1 and <= 100,000, got 0"),
+        ("algorithm=cmaes algorithm.population=0", "algorithm.population must be >= 2 and <= 100,000, got 0"),
         ("robot.urdf_model=iCubGenova1", "icub-models has no model 'iCubGenova1' (robot.urdf_model) (did you mean"),
         ("+task=reach_grasp engine=kinematic", None),
         ("resume=true", "nothing to resume at"),
@@ -46,6 +46,13 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
          "unknown key 'sensors[0].pont' for sensor 'relative_position' (did you mean 'point'?)"),
         ("replay.trial=400", "replay.trial=400 is not a trial of this task: it has trials 0..399"),
         ("+robot=marxbot +task=reach_grasp", "task 'reach_grasp' has no preset for robot 'marxbot'; it runs on: icub"),
+        # the four cases of the bad-input issue: each a named key, its value and its range
+        ("+task=reach_grasp task.control_hz=0", "task.control_hz must be > 0 and <= 10000, got 0"),
+        ("+task=reach_grasp engine.timestep=0", "engine.timestep must be > 0 and <= 1, got 0"),
+        ("+task=reach_grasp task.area_side=-1", "task.area_side must be >= 0 and <= 10, got -1"),
+        ("+task=reach_grasp task.ball_radius=0", "task.ball_radius must be > 0 and <= 1, got 0"),
+        ("+task=reach_grasp task.table_centre=[-0.36]", "task.table_centre must be 2 values, each >= -10 and <= 10, got 1 values"),
+        ("+task=reach_grasp task.ball_radius=nan", "task.ball_radius must be > 0 and <= 1, got nan"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):

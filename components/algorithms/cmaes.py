@@ -12,21 +12,25 @@ component; a state that is not the one it last produced (a resume) is loaded int
 from __future__ import annotations
 
 import dataclasses
-
 import warnings
 
 import numpy as np
-
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore")  # pycma warns that matplotlib is absent; plots are not ours
-    import cma
 
 from farsa.errors import require
 from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
-from . import _pycma_state
 from farsa.ranges import ranged
+
+from . import _pycma_state
+
+
+def _cma():
+    """pycma, imported on first use: it pulls in scipy.stats and matplotlib (4 s of every farsa start)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # pycma warns that matplotlib is absent; plots are not ours
+        import cma
+    return cma
 
 
 @dataclasses.dataclass
@@ -51,9 +55,9 @@ class Cmaes(Algorithm):
         super().__init__(cfg, num_parameters)
         self._live = None  # (pycma strategy, the state it stands for)
 
-    def _fresh(self, cma_seed: int) -> cma.CMAEvolutionStrategy:
+    def _fresh(self, cma_seed: int):
         r = self.cfg.weight_range
-        return cma.CMAEvolutionStrategy(np.zeros(self.num_parameters), self.cfg.sigma0,
+        return _cma().CMAEvolutionStrategy(np.zeros(self.num_parameters), self.cfg.sigma0,
                                         {"popsize": self.cfg.population, "bounds": [-r, r], "seed": cma_seed, "verbose": -9,
                                          "CMA_diagonal": bool(self.cfg.diagonal)})
 
@@ -63,11 +67,11 @@ class Cmaes(Algorithm):
         self._live = (es, new)
         return new
 
-    def _restored(self, state: dict) -> cma.CMAEvolutionStrategy:
+    def _restored(self, state: dict):
         es = self._fresh(state["cma_seed"])
         _pycma_state.load(es, state["es"])
         if es.countiter > 0:  # the wall-clock timer pycma starts at its first ask (not state)
-            es.timer = cma.utilities.utils.ElapsedWCTime()
+            es.timer = _cma().utilities.utils.ElapsedWCTime()
         _pycma_state.set_global_random_state(state["np_random"])
         return es
 

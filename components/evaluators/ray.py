@@ -78,6 +78,23 @@ class _Worker:
         return os.getpid()
 
 
+CONNECT_TIMEOUT_S = 5.0
+
+
+def _check_reachable(address: str) -> None:
+    """A cluster's host:port must answer within seconds: Ray's own client waits for minutes on a dead one."""
+    import socket
+
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit():
+        raise FarsaError(f"evaluator.address={address} is not host:port (or ray://host:port, auto, or null for a local Ray)")
+    try:
+        socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as err:
+        raise FarsaError(f"evaluator.address={address}: no Ray cluster answers there ({err.strerror or err}); start one "
+                         "with `ray start --head`, or give evaluator.address=null for a local one") from None
+
+
 def split(individuals: int, trials: int, workers: int) -> tuple[int, list[tuple[int, int]]]:
     """(axis, [(start, stop), ...]): slices of the individuals (axis 0), or of the trials
     (axis 1) when there are fewer individuals than workers; no slice is empty."""
@@ -105,6 +122,8 @@ class RayEvaluator(Evaluator):
         require(cfg.retries >= 0, "evaluator.retries", "0 or more", cfg.retries)
         self.actors, self.pids, self.started_ray = [], [], False
         self.failures = 0  # worker deaths survived, over the evaluator's life
+        if cfg.address not in (None, "auto", "local"):
+            _check_reachable(cfg.address)
 
     def start(self, experiment) -> None:
         """Start the workers for `experiment` (the one this evaluator belongs to), once."""

@@ -27,7 +27,7 @@ class RelativePositionConfig(DeviceConfig):
     origin: str = "base"  # a site, or "base": the robot's root frame
     # [[x, y, z] low, [x, y, z] high] offsets in metres that map to 0 and 1 (clipped);
     # null: the bounding box of the task's reachable targets, seen from the origin
-    bounds: Optional[List[List[float]]] = ranged(None, rows=2)
+    bounds: Optional[List[List[float]]] = ranged(None, length=2, rows=3)
 
 
 @register("sensor", "relative_position")
