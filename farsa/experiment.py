@@ -34,6 +34,9 @@ class Experiment:
 
     def __init__(self, cfg: DictConfig):
         registry.load_builtins()
+        from .config import check_ranges
+
+        check_ranges(cfg)  # a config built in Python, or read back from a run, meets its ranges as a composed one does
         self.cfg = cfg
         robot_cls, robot_cfg = component_config("robot", cfg.robot, "robot")
         task_cls, task_cfg = component_config("task", cfg.task, "task")
