@@ -1,6 +1,0 @@
-- +experiment=icub_reach_grasp
-- seed=1
-- engine.threads=2
-- algorithm.mutation_rate=0.025
-- algorithm.generations=600
-- resume=true

@@ -1,5 +1,0 @@
-- +experiment=icub_reach_grasp
-- seed=1
-- engine.threads=1
-- algorithm.generations=500
-- resume=true
