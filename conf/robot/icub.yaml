@@ -6,6 +6,9 @@ defaults:
 name: icub
 urdf_model: iCubGenova01
 right_hand: true  # five fingers from primitives (robots/icub/hand.py)
+hull_links: [r_forearm, r_wrist_1]  # links that collide as their mesh's convex hull; []: fitted capsules (the pinch model's)
+hand_friction: [1.5, 0.02, 0.0001]  # sliding, torsional, rolling; the hand's geoms have priority: this rules their contacts
+link_friction: [1.0, 0.005, 0.0001]  # every other link's (MuJoCo's default)
 base_pos: [0.0, 0.0, 0.0]
 # start posture, degrees; a joint no actuator drives is welded here
 posture:

@@ -9,9 +9,12 @@ name: reach_grasp
 control_hz: 20.0
 trial_steps: 300       # 15 s of 50 ms steps (the paper: "300 steps, i.e. 15 s", "50 ms per step"), then
 hold_steps: 10         # 10 steps with the table removed
+long_hold_steps: 100   # the post-evaluation also reports the ball still held this long without the table (5 s)
 post_evaluation_trials: 100
 ball_radius: 0.03
 ball_mass: 0.05
+ball_friction: [1.0, 0.005, 0.0001]   # sliding, torsional, rolling (MuJoCo's default); the hand's own rules its contacts
+table_friction: [1.0, 0.005, 0.0001]
 table_top: -0.05       # m below the robot's root (waist) frame; all four areas reachable palm-down
 table_centre: [-0.36, 0.0]
 table_half_size: [0.18, 0.2, 0.02]

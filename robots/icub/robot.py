@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from farsa.errors import FarsaError, closest, require
+from farsa.errors import RULES, FarsaError, closest, require
 from farsa.interfaces import Robot, RobotConfig
 from farsa.registry import register
 
@@ -53,6 +53,7 @@ class Icub(Robot):
 
     def __init__(self, cfg):
         super().__init__(cfg)
+        RULES["robot.hull_links"] = f"some of {', '.join(constants.HULL_LINKS)}"
         for link in cfg.hull_links:
             if link not in constants.HULL_LINKS:
                 raise FarsaError(f"robot.hull_links: '{link}' has no hull{closest(link, constants.HULL_LINKS)}; "
