@@ -31,7 +31,7 @@ from typing import Any, Callable, ClassVar, Dict, List, Mapping
 import mujoco
 import numpy as np
 
-from .errors import FarsaError, require
+from .errors import FarsaError
 from .ranges import ranged
 
 # -- shared ---------------------------------------------------------------------------
@@ -530,9 +530,8 @@ class Algorithm(Component, abc.ABC):
 
     @staticmethod
     def validate(cfg) -> None:
-        """Raise a FarsaError for settings out of range (called at compile time)."""
-        require(cfg.generations >= 1, "algorithm.generations", "at least 1", cfg.generations)
-        require(cfg.weight_range > 0, "algorithm.weight_range", "positive", cfg.weight_range)
+        """Raise a FarsaError for settings that break a rule between keys (called at compile time); each
+        key's own range is its Config field's (farsa.ranges), checked when the config is composed."""
 
     @abc.abstractmethod
     def init(self, seed: np.random.SeedSequence) -> dict:

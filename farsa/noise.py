@@ -63,7 +63,6 @@ class Noise:
 
     def __init__(self, cfg: NoiseConfig, where: str, salt: int = 0):
         require(cfg.kind in KINDS, f"{where}.noise.kind", " | ".join(KINDS), cfg.kind)
-        require(cfg.amount >= 0, f"{where}.noise.amount", "0 or more", cfg.amount)
         self.kind, self.amount = cfg.kind, cfg.amount
         self.enabled = cfg.kind != "none" and cfg.amount > 0
         self.salt = np.uint64(salt)

@@ -244,7 +244,7 @@ def test_a_failing_sweep_job_does_not_stop_the_others(tmp_path, launcher):
     result = run_farsa(["-m"] + RUN[:-1] + ["algorithm.generations=1", "algorithm.mutation_rate=0.05,1.5"] + launcher,
                        cwd=tmp_path)
     assert result.returncode == 1
-    assert "1 sweep job(s) failed" in result.stderr and "algorithm.mutation_rate must be a probability" in result.stderr
+    assert "1 sweep job(s) failed" in result.stderr and "algorithm.mutation_rate must be >= 0 and <= 1, got 1.5" in result.stderr
     jobs = sorted(p for p in tmp_path.glob("outputs/multirun/*/*/*") if p.is_dir() and p.name.isdigit())  # not .submitit
     assert (jobs[0] / "run.mcap").is_file() and (jobs[1] / "FAILED").is_file()
     assert "mutation_rate" in (jobs[1] / "farsa.log").read_text()

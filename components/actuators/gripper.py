@@ -12,7 +12,6 @@ import dataclasses
 import numpy as np
 
 from farsa.interfaces import Actuator, DeviceConfig
-from farsa.errors import require
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -21,7 +20,7 @@ from farsa.ranges import ranged
 class GripperConfig(DeviceConfig):
     name: str = "gripper"
     site: str = "gripper"  # a site on the jaw's body
-    force: float = ranged(20.0, ge=0, le=1e6)  # N of adhesion per contact
+    force: float = ranged(20.0, gt=0, le=1e6)  # N of adhesion per contact
 
 
 @register("actuator", "gripper")
@@ -30,7 +29,6 @@ class Gripper(Actuator):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.force > 0, "gripper.force", "positive", cfg.force)
         self.size, self.labels = 1, ["grip"]
 
     def required_sites(self) -> list[str]:

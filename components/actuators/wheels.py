@@ -13,7 +13,7 @@ from typing import List
 import numpy as np
 
 from farsa.interfaces import Actuator, DeviceConfig, PerJoint
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -39,8 +39,6 @@ class Wheels(PerJoint, Actuator):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.max_speed > 0, "wheels.max_speed", "positive", cfg.max_speed)
-        require(cfg.time_constant > 0, "wheels.time_constant", "positive", cfg.time_constant)
 
     def build(self, world) -> None:
         # the inertia a wheel drives: its share of the robot's mass at the wheel's rim

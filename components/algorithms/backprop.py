@@ -19,7 +19,6 @@ import dataclasses
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
@@ -46,11 +45,6 @@ class Backprop(Algorithm):
     @staticmethod
     def validate(cfg) -> None:
         Algorithm.validate(cfg)
-        require(cfg.epochs >= 1, "algorithm.epochs", "at least 1", cfg.epochs)
-        require(cfg.batch_size >= 1, "algorithm.batch_size", "at least 1", cfg.batch_size)
-        require(cfg.learning_rate > 0, "algorithm.learning_rate", "positive", cfg.learning_rate)
-        require(0.0 <= cfg.momentum < 1.0, "algorithm.momentum", "in [0, 1)", cfg.momentum)
-        require(cfg.initial_std >= 0, "algorithm.initial_std", "0 or more", cfg.initial_std)
 
     def init(self, seed: np.random.SeedSequence) -> dict:
         rng = np.random.default_rng(seed)

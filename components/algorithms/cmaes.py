@@ -16,7 +16,6 @@ import warnings
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
@@ -48,8 +47,6 @@ class Cmaes(Algorithm):
     @staticmethod
     def validate(cfg) -> None:
         Algorithm.validate(cfg)
-        require(cfg.population >= 2, "algorithm.population", "at least 2", cfg.population)
-        require(cfg.sigma0 > 0, "algorithm.sigma0", "positive", cfg.sigma0)
 
     def __init__(self, cfg, num_parameters):
         super().__init__(cfg, num_parameters)

@@ -44,11 +44,8 @@ class GenerationalGA(Algorithm):
     @staticmethod
     def validate(cfg) -> None:
         Algorithm.validate(cfg)
-        require(cfg.parents >= 1, "algorithm.parents", "at least 1", cfg.parents)
-        require(cfg.offspring >= 1, "algorithm.offspring", "at least 1", cfg.offspring)
         require(cfg.parents * cfg.offspring >= 2, "algorithm.parents x algorithm.offspring", "at least 2",
                 cfg.parents * cfg.offspring)
-        require(0.0 <= cfg.mutation_rate <= 1.0, "algorithm.mutation_rate", "a probability in [0, 1]", cfg.mutation_rate)
 
     @property
     def population_size(self) -> int:

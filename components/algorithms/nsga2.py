@@ -58,9 +58,6 @@ class Nsga2(Algorithm):
         Algorithm.validate(cfg)
         require(cfg.population >= 4 and cfg.population % 2 == 0, "algorithm.population", "an even number, at least 4",
                 cfg.population)
-        require(0.0 <= cfg.crossover_rate <= 1.0, "algorithm.crossover_rate", "a probability in [0, 1]", cfg.crossover_rate)
-        require(cfg.crossover_eta > 0, "algorithm.crossover_eta", "positive", cfg.crossover_eta)
-        require(cfg.mutation_eta > 0, "algorithm.mutation_eta", "positive", cfg.mutation_eta)
 
     def init(self, seed: np.random.SeedSequence) -> dict:
         rng = np.random.default_rng(seed)

@@ -21,7 +21,6 @@ import math
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.interfaces import AlgorithmConfig
 from farsa.registry import register
 
@@ -54,10 +53,6 @@ class OpenaiEs(GaussianSearch):
     @staticmethod
     def validate(cfg) -> None:
         GaussianSearch.validate(cfg)
-        require(cfg.samples >= 1, "algorithm.samples", "at least 1", cfg.samples)
-        require(cfg.noise_std > 0, "algorithm.noise_std", "positive", cfg.noise_std)
-        require(cfg.step_size > 0, "algorithm.step_size", "positive", cfg.step_size)
-        require(cfg.weight_decay >= 0, "algorithm.weight_decay", "0 or positive", cfg.weight_decay)
 
     def init(self, seed: np.random.SeedSequence) -> dict:
         n = self.num_parameters

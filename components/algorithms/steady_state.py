@@ -25,7 +25,6 @@ import dataclasses
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.interfaces import Algorithm, AlgorithmConfig
 from farsa.registry import register
 
@@ -51,9 +50,6 @@ class SteadyStateGA(Algorithm):
     @staticmethod
     def validate(cfg) -> None:
         Algorithm.validate(cfg)
-        require(cfg.parents >= 1, "algorithm.parents", "at least 1", cfg.parents)
-        for key in ("mutation_rate", "initial_mutation_rate", "mutation_decay"):
-            require(0.0 <= getattr(cfg, key) <= 1.0, f"algorithm.{key}", "a probability in [0, 1]", getattr(cfg, key))
 
     def init(self, seed: np.random.SeedSequence) -> dict:
         rng = np.random.default_rng(seed)

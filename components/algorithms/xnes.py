@@ -52,9 +52,6 @@ class Xnes(GaussianSearch):
         GaussianSearch.validate(cfg)
         require(cfg.population == 0 or cfg.population >= 2, "algorithm.population", "0 (automatic) or at least 2",
                 cfg.population)
-        require(cfg.sigma0 > 0, "algorithm.sigma0", "positive", cfg.sigma0)
-        require(cfg.centre_rate > 0, "algorithm.centre_rate", "positive", cfg.centre_rate)
-        require(cfg.scale_rate >= 0, "algorithm.scale_rate", "0 (automatic) or positive", cfg.scale_rate)
 
     def __init__(self, cfg, num_parameters):
         super().__init__(cfg, num_parameters)

@@ -44,7 +44,6 @@ class DynamicEngine(Engine):
     Config = DynamicEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
-        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
         if self.cfg.substeps is not None:
             require(self.cfg.substeps >= 1, "engine.substeps", "1 or more (or null: from engine.timestep)", self.cfg.substeps)
         timestep = self.cfg.timestep if self.cfg.substeps is None else control_dt / self.cfg.substeps

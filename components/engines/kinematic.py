@@ -25,7 +25,7 @@ import mujoco
 import numba
 import numpy as np
 
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.interfaces import ComponentConfig, Engine
 from farsa.registry import register
 
@@ -51,7 +51,6 @@ class KinematicEngine(Engine):
     Config = KinematicEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
-        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
         self.control_dt = control_dt
 
     @property

@@ -22,7 +22,7 @@ import mujoco
 import numba
 import numpy as np
 
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.interfaces import ComponentConfig, Engine
 from farsa.registry import register
 
@@ -46,8 +46,6 @@ class Kinematic2dEngine(Engine):
     Config = Kinematic2dEngineConfig
 
     def configure(self, arena, control_dt: float) -> None:
-        require(self.cfg.threads >= 0, "engine.threads", "0 (all cores) or more", self.cfg.threads)
-        require(self.cfg.timestep > 0, "engine.timestep", "positive", self.cfg.timestep)
         self.substeps = max(1, int(np.ceil(control_dt / self.cfg.timestep - 1e-9)))  # equal substeps, none longer
         self.control_dt = control_dt
 

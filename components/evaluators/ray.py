@@ -26,7 +26,7 @@ from typing import Optional
 import numpy as np
 from omegaconf import OmegaConf
 
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.interfaces import Evaluator, EvaluatorConfig
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -116,10 +116,6 @@ class RayEvaluator(Evaluator):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.workers >= 1, "evaluator.workers", "at least 1", cfg.workers)
-        require(cfg.cpus_per_worker >= 1, "evaluator.cpus_per_worker", "at least 1", cfg.cpus_per_worker)
-        require(cfg.restarts >= 0, "evaluator.restarts", "0 or more", cfg.restarts)
-        require(cfg.retries >= 0, "evaluator.retries", "0 or more", cfg.retries)
         self.actors, self.pids, self.started_ray = [], [], False
         self.failures = 0  # worker deaths survived, over the evaluator's life
         if cfg.address not in (None, "auto", "local"):

@@ -56,7 +56,7 @@ class LayeredConfig(ComponentConfig):
     # (components/networks/_hebbian.py): none | hebbian, by the rule hebb | oja | abcd
     plasticity: str = "none"
     hebbian_rule: str = "abcd"
-    max_learning_rate: float = ranged(0.1, ge=0, le=100)
+    max_learning_rate: float = ranged(0.1, gt=0, le=100)
     # hand-set parameters, by label: "w_in_hidden[i,j]", "b_hidden[j]", "w_hidden_out[j,k]",
     # "b_out[k]" or "alpha_hidden[j]" (indices count the evolved inputs and outputs)
     frozen: Dict[str, float] = ranged(factory=dict, ge=-1e6, le=1e6)
@@ -71,10 +71,8 @@ class Layered(NeuronClamps, Network):
 
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):
         super().__init__(cfg, inputs, outputs, tags)
-        require(cfg.hidden >= 0, "network.hidden", "0 or more", cfg.hidden)
         require(cfg.plasticity in ("none", "hebbian"), "network.plasticity", "'none' or 'hebbian'", cfg.plasticity)
         require(cfg.hebbian_rule in hebbian.RULES, "network.hebbian_rule", " | ".join(hebbian.RULES), cfg.hebbian_rule)
-        require(cfg.max_learning_rate > 0, "network.max_learning_rate", "positive", cfg.max_learning_rate)
         self.neuron = registry.lookup("neuron", cfg.neuron)(None)
         self.motor_neuron = registry.lookup("neuron", cfg.motor_neuron)(None)
         self.circuits = [self._circuit(c, tags or {}) for c in cfg.circuits]

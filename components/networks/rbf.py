@@ -46,8 +46,6 @@ class Rbf(NeuronClamps, Network):
 
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict | None = None):
         super().__init__(cfg, inputs, outputs, tags)
-        require(cfg.units >= 1, "network.units", "at least 1", cfg.units)
-        require(cfg.width > 0, "network.width", "positive", cfg.width)
         for key in ("centres", "widths"):
             require(getattr(cfg, key) in ("evolved", "fixed"), f"network.{key}", "'evolved' or 'fixed'", getattr(cfg, key))
         u = self.n_hidden = cfg.units

@@ -17,7 +17,6 @@ from typing import Optional
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.interfaces import DeviceConfig, Sensor
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -39,8 +38,6 @@ class ImageOffset(Sensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.half_span is None or cfg.half_span > 0, f"sensor image_offset ({cfg.point}).half_span",
-                "positive, or null for the default", cfg.half_span)
         self.size = 2
         self.labels = [f"{cfg.point}-{cfg.reference}.{axis}" for axis in ("horizontal", "vertical")]
 

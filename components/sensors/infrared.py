@@ -77,7 +77,6 @@ class Infrared(SiteSensor):
     def __init__(self, cfg):
         super().__init__(cfg)
         require(cfg.range > cfg.saturation >= 0, f"sensor {self.name}: range", "above saturation (>= 0)", cfg.range)
-        require(cfg.rays >= 1, f"sensor {self.name}: rays", "at least 1", cfg.rays)
         self.curve = (float(cfg.range), float(cfg.saturation), float(cfg.offset))
 
     def _ray_name(self, site: str, ray: int) -> str:

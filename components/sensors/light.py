@@ -19,7 +19,7 @@ from typing import List
 import mujoco
 import numpy as np
 
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.registry import register
 
 from ._planar import PlanarSensorConfig, SiteSensor, poses
@@ -56,7 +56,6 @@ class Light(SiteSensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.half_distance > 0, f"sensor {self.name}: half_distance", "positive", cfg.half_distance)
 
     def bind(self, world) -> None:
         super().bind(world)

@@ -15,7 +15,6 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from farsa.errors import require
 from farsa.registry import register
 
 from ..actuators.leds import COLOURS as CHANNELS
@@ -51,8 +50,6 @@ class LinearCamera(PlanarSensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.sectors >= 1, f"sensor {self.name}: sectors", "at least 1", cfg.sectors)
-        require(0 < cfg.fov <= 360, f"sensor {self.name}: fov", "in (0, 360] degrees", cfg.fov)
         self.size = 3 * cfg.sectors
         self.labels = [f"s{k}.{c}" for k in range(cfg.sectors) for c in CHANNELS]
         width = np.radians(cfg.fov) / cfg.sectors

@@ -11,7 +11,6 @@ import dataclasses
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.registry import register
 
 from ._planar import PlanarSensor, PlanarSensorConfig, poses, wrap
@@ -31,8 +30,6 @@ class SignalReceiver(PlanarSensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.sectors >= 1, f"sensor {self.name}: sectors", "at least 1", cfg.sectors)
-        require(cfg.range > 0, f"sensor {self.name}: range", "positive", cfg.range)
         self.width = 2 * np.pi / cfg.sectors
         self.size, self.labels = cfg.sectors, [f"sector{k}" for k in range(cfg.sectors)]
         self.sectors, self.range = int(cfg.sectors), float(cfg.range)  # plain numbers for the step loop

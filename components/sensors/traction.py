@@ -13,7 +13,6 @@ from typing import List
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.registry import register
 
 from ._planar import PlanarSensor, PlanarSensorConfig
@@ -34,7 +33,6 @@ class Traction(PlanarSensor):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.max_force > 0, f"sensor {self.name}: max_force", "positive", cfg.max_force)
         self.size, self.labels = 2, ["forward", "left"]
         self.scale = 0.5 / float(cfg.max_force)
 

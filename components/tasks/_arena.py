@@ -15,7 +15,7 @@ from typing import Any, List
 import numpy as np
 
 from farsa.interfaces import Task, TaskConfig, Team
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 
 from ..sensors._planar import free_joint_adr
 from farsa.ranges import ranged
@@ -46,11 +46,6 @@ class ArenaTask(Task):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        for key in ("control_hz", "duration_s", "trials", "post_evaluation_trials", "arena_side"):
-            require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
-        require(cfg.robots >= 1, "task.robots", "1 or more", cfg.robots)
-        for lamp in cfg.lamps:
-            require(len(lamp) == 3, "task.lamps", "a list of [x, y, z]", list(lamp))
         self.trial_steps = int(round(cfg.duration_s * cfg.control_hz))
         self.half_side, self.margin = float(cfg.arena_side) / 2, float(cfg.collision_margin)  # plain floats for the step loop
 

@@ -15,7 +15,6 @@ import dataclasses
 
 import numpy as np
 
-from farsa.errors import require
 from farsa.registry import register
 
 from ..sensors._planar import poses
@@ -26,7 +25,7 @@ from farsa.ranges import ranged
 @dataclasses.dataclass
 class AggregationConfig(ArenaTaskConfig):
     name: str = "aggregation"
-    robots: int = ranged(4, ge=1, le=64)
+    robots: int = ranged(4, ge=2, le=64)  # aggregation is collective
     scored_fraction: float = ranged(0.25, gt=0, le=1)
     nest_radius: float = ranged(0.3, ge=0, le=10)  # m: a dark disc at the centre, a cue the ground sensors see; 0: none
 
@@ -37,8 +36,6 @@ class Aggregation(ArenaTask):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.robots >= 2, "task.robots", "2 or more (aggregation is collective)", cfg.robots)
-        require(0 < cfg.scored_fraction <= 1, "task.scored_fraction", "in (0, 1]", cfg.scored_fraction)
         self.first_scored = int(self.trial_steps * (1 - cfg.scored_fraction))
 
     def patch_geoms(self):

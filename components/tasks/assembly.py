@@ -14,7 +14,6 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from farsa.errors import require
 from farsa.registry import register
 
 from ._arena import ArenaTask, ArenaTaskConfig
@@ -24,7 +23,7 @@ from farsa.ranges import ranged
 @dataclasses.dataclass
 class AssemblyConfig(ArenaTaskConfig):
     name: str = "assembly"
-    robots: int = ranged(2, ge=1, le=64)
+    robots: int = ranged(2, ge=2, le=64)  # a robot grips another
     jaw_body: str = "gripper"  # the robot's body that grips
     robot_body: str = "base"  # the robot's root body: what another robot grips
 
@@ -36,7 +35,6 @@ class Assembly(ArenaTask):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.robots >= 2, "task.robots", "2 or more (a robot grips another)", cfg.robots)
 
     def build(self, world) -> None:
         super().build(world)

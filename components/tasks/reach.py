@@ -20,7 +20,7 @@ import numba
 import numpy as np
 
 from farsa.interfaces import Kernel, Task, TaskConfig
-from farsa.errors import FarsaError, closest, require
+from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -129,9 +129,6 @@ class Reach(Task):
                 f"unknown task.encoding '{cfg.encoding}'{closest(cfg.encoding, cfg.encodings)}; "
                 f"available: {', '.join(cfg.encodings)}"
             )
-        for key in ("trials", "duration_s", "control_hz"):
-            require(getattr(cfg, key) > 0, f"task.{key}", "positive", getattr(cfg, key))
-        require(cfg.jitter_diameter >= 0, "task.jitter_diameter", "0 or more", cfg.jitter_diameter)
         self.trial_steps = int(cfg.duration_s * cfg.control_hz)
         self.settle_steps = int(cfg.settle.steps)  # a plain int: the step loop asks every step
 

@@ -31,7 +31,7 @@ import mujoco
 import numpy as np
 
 from farsa.interfaces import Task, TaskConfig
-from farsa.errors import FarsaError, require
+from farsa.errors import FarsaError
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -86,19 +86,11 @@ class ReachGrasp(Task):
 
     def __init__(self, cfg):
         super().__init__(cfg)
-        require(cfg.trial_steps >= 1, "task.trial_steps", "at least 1", cfg.trial_steps)
-        require(cfg.hold_steps >= 0, "task.hold_steps", "0 or more", cfg.hold_steps)
-        require(cfg.post_evaluation_trials >= 1, "task.post_evaluation_trials", "at least 1", cfg.post_evaluation_trials)
-        require(min(cfg.curriculum.trials) >= 1, "task.curriculum.trials", "at least 1 each", list(cfg.curriculum.trials))
         levels = cfg.curriculum
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
-        require(cfg.long_hold_steps >= 0, "task.long_hold_steps", "0 or more", cfg.long_hold_steps)
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
         self.areas = np.asarray(cfg.areas, dtype=float)
-        for key in ("ball_friction", "table_friction"):
-            values = list(getattr(cfg, key))
-            require(len(values) == 3 and min(values) >= 0, f"task.{key}", "3 values of 0 or more (sliding, torsional, rolling)", values)
 
     def trials(self, curriculum: dict) -> int:
         return self.cfg.curriculum.trials[curriculum["curriculum_level"]]

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from farsa.errors import RULES, FarsaError, closest, require
+from farsa.errors import RULES, FarsaError, closest
 from farsa.interfaces import Robot, RobotConfig
 from farsa.registry import register
 
@@ -58,9 +58,6 @@ class Icub(Robot):
             if link not in constants.HULL_LINKS:
                 raise FarsaError(f"robot.hull_links: '{link}' has no hull{closest(link, constants.HULL_LINKS)}; "
                                  f"available: {', '.join(constants.HULL_LINKS)}")
-        for key in ("hand_friction", "link_friction"):
-            values = list(getattr(cfg, key))
-            require(len(values) == 3 and min(values) >= 0, f"robot.{key}", "3 values of 0 or more (sliding, torsional, rolling)", values)
 
     def build(self) -> mjcf.RootElement:
         """A fresh MJCF tree of the derived model (the XML itself is cached)."""
