@@ -3,7 +3,9 @@
 The figures were recorded on main before the contracts redesign (issue 11), the grasp ones
 again for its 50 ms steps and lost-ball trials (issue 13), the reach ones for the iCub's own
 joint limits in place of Table 1's extremes (issue 13; with those extremes given as
-task.joint_ranges, the old figures hold to the last digit): a change that
+task.joint_ranges, the old figures hold to the last digit), the grasp ones again for the
+hand's friction at priority, the ball's and the table's at 1.0 and the forearm's hull (issue
+24, the pinch): a change that
 alters what any shipped example computes, by one trial or one bit of physics, fails here.
 Regenerate only for a change meant to alter results: python tests/test_golden_fitness.py
 """
