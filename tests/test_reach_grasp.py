@@ -181,7 +181,8 @@ def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
 def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_experiment):
     task = grasp_experiment.task
     success = np.array([1, 0, 0, 1, 1, 0], float)  # trial i is in area i % 4
-    details = {"success": success} | {k: np.zeros(6) for k in COMPONENTS}
+    others = list(COMPONENTS) + ["lifted", "palm_x", "palm_y", "palm_z", "touch_fingers", "touch_palm", "touch_arm"]
+    details = {"success": success} | {k: np.zeros(6) for k in others}
     assert task.report(details)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0, "area_2": 0.0, "area_3": 100.0}
     few = {k: v[:2] for k, v in details.items()}
     assert task.report(few)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0}

@@ -90,7 +90,17 @@ class ReachGrasp(Task):
         if len(levels.advance_at) != len(levels.trials) - 1:
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
+        self.long_hold_extra = 0  # steps beyond the paper's hold in the trials being run (the post-evaluation's)
         self.areas = np.asarray(cfg.areas, dtype=float)
+
+    @property
+    def trial_steps(self) -> int:
+        """Control steps of a whole trial: the paper's, and the long hold's extra in a post-evaluation."""
+        return self._trial_steps + self.long_hold_extra
+
+    @trial_steps.setter
+    def trial_steps(self, steps: int) -> None:
+        self._trial_steps = steps
 
     def trials(self, curriculum: dict) -> int:
         return self.cfg.curriculum.trials[curriculum["curriculum_level"]]
@@ -172,7 +182,7 @@ class ReachGrasp(Task):
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
         hold = int(np.max(trials["hold_steps"])) if "hold_steps" in trials else self.cfg.hold_steps
-        self.trial_steps = self.steps + max(hold, self.cfg.hold_steps)
+        self.long_hold_extra = max(0, hold - self.cfg.hold_steps)
         balls = np.tile(trials["ball"], (individuals, 1))
         sim.qpos[:, self.ball_qpos:self.ball_qpos + 3] = balls
         sim.qpos[:, self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
@@ -235,7 +245,7 @@ class ReachGrasp(Task):
                                 "lost": self.lost.astype(float), "palm_x": palm[:, 0], "palm_y": palm[:, 1],
                                 "palm_z": palm[:, 2]} \
             | {f"touch_{part}": (self.touched_end or touched)[part].astype(float) for part in touched}
-        if self.trial_steps > self.steps + self.cfg.hold_steps:  # these trials had the long hold: read it now
+        if self.long_hold_extra:  # these trials had the long hold: read it now
             long_z, long_touched = self._ball_state(sim)
             details["held_long"] = ((long_z > -self.cfg.success_drop) & (long_touched["fingers"] | long_touched["palm"])
                                     & ~self.lost).astype(float)
