@@ -28,6 +28,16 @@ def free_port() -> int:
         return probe.getsockname()[1]
 
 
+def port_free(host: str, port: int) -> bool:
+    with socket.socket() as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # a port only in TIME_WAIT is free, as the server sees it
+        try:
+            probe.bind((host, port))
+        except OSError:
+            return False
+    return True
+
+
 def play(model, trajectory, dt: float, handle_sync, running, seconds: float | None) -> None:
     """Show the trial's states one by one, over and over, until the viewer closes or time is up."""
     data = mujoco.MjData(model)
@@ -49,6 +59,9 @@ def play(model, trajectory, dt: float, handle_sync, running, seconds: float | No
 def view(run_dir, generation=None, trial=0, web=False, port=None, speed=1.0, seconds=None, listen_all=False) -> None:
     from .rerun import rebuild, trajectory
     from .runread import RunRecord
+
+    if port and not port_free("0.0.0.0" if listen_all else "127.0.0.1", port):  # before the trial is loaded
+        raise FarsaError(f"port {port} is in use; pick another with --port (or leave it out for a free one)")
 
     record = RunRecord(run_dir)
     experiment = rebuild(record)

@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import pathlib
 import socket
 import subprocess
 import sys
@@ -176,3 +177,18 @@ def test_the_declared_range_of_a_component_is_its_dataclass_field():
     assert field.metadata["range"].text() == "> 0 and <= 1"
     with pytest.raises(FarsaError, match=r"^task.ball_radius must be > 0 and <= 1, got 0$"):
         schema.check_ranges(ReachGraspConfig, {"ball_radius": 0}, "task")
+
+
+@pytest.mark.parametrize("tool", ["farsa.view", "farsa.gui"])
+def test_a_port_in_use_is_one_line_before_anything_loads(tool, tmp_path):
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        run = pathlib.Path(__file__).resolve().parent.parent / "outputs" / "long-runs" / "reach-unsteady-urdf-farsa-ga-seed1"
+        args = [sys.executable, "-m", tool, str(run), "--port", str(port), "--no-browser" if tool == "farsa.gui" else "--web"]
+        started = time.monotonic()
+        result = subprocess.run(args, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+        assert time.monotonic() - started < 30
+    line = _one_line(result)
+    assert f"port {port} is in use" in line

@@ -11,22 +11,13 @@ from __future__ import annotations
 
 import argparse
 import pathlib
-import socket
 import sys
 import time
 import webbrowser
 
 from ..errors import FarsaError
+from ..view import port_free
 
-
-def _port_free(host: str, port: int) -> bool:
-    with socket.socket() as probe:
-        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # a port only in TIME_WAIT is free, as the server sees it
-        try:
-            probe.bind((host, port))
-        except OSError:
-            return False
-    return True
 
 
 def _run_of(path: pathlib.Path, job: int) -> tuple[pathlib.Path, pathlib.Path | None]:
@@ -56,7 +47,7 @@ def main(argv=None) -> int:
         from .. import registry
 
         registry.load_builtins()
-        if not _port_free(args.host, args.port):
+        if not port_free(args.host, args.port):
             raise FarsaError(f"port {args.port} is in use on {args.host}; pick another with --port")
         if args.host not in ("127.0.0.1", "localhost", "::1"):
             print(f"farsa.gui: warning: listening on {args.host}: anyone who reaches port {args.port} can drive this app",
