@@ -1,6 +1,8 @@
 """The derived iCub model against the official URDF."""
 
 import mujoco
+
+import farsa
 import numpy as np
 import pytest
 
@@ -46,9 +48,19 @@ def test_hand_frames_match_urdf_within_1mm(full_model):
     assert worst < 1e-3, f"hand frame off by {worst * 1000:.3f} mm"
 
 
-def test_model_is_mesh_free_with_cad_inertias(full_model):
-    assert full_model.nmesh == 0
-    assert set(full_model.geom_type.tolist()) == {int(mujoco.mjtGeom.mjGEOM_CAPSULE)}
+def test_capsules_and_the_hand_links_hulls_with_cad_inertias(full_model):
+    """Every link a fitted capsule; the links the hand and ball meet also their mesh's hull (the robot keeps one)."""
+    assert sorted(full_model.mesh(i).name for i in range(full_model.nmesh)) == sorted(f"{l}_hull" for l in constants.HULL_LINKS)
+    kinds = {int(mujoco.mjtGeom.mjGEOM_CAPSULE): 0, int(mujoco.mjtGeom.mjGEOM_MESH): 0}
+    for kind in full_model.geom_type.tolist():
+        kinds[kind] += 1
+    assert kinds[int(mujoco.mjtGeom.mjGEOM_MESH)] == len(constants.HULL_LINKS) and kinds[int(mujoco.mjtGeom.mjGEOM_CAPSULE)] > 20
+    for overrides, hulls in (([], {"icub/r_forearm_hull", "icub/r_wrist_1_hull"}), (["robot.hull_links=[]"], set())):
+        model = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"] + overrides)).model
+        meshes = {model.geom(g).name for g in range(model.ngeom) if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH}
+        assert meshes == hulls and model.nmesh == len(hulls)  # the unused hulls are not compiled
+        for link in ("r_forearm", "r_wrist_1"):  # each link collides as one shape
+            assert (f"icub/{link}_capsule" in {model.geom(g).name for g in range(model.ngeom)}) == (not hulls)
     # real-robot inertias, not the Gazebo models' 0.01 kg m^2 stand-ins
     assert not np.any(np.isclose(full_model.body_inertia[1:], 0.01))
     assert 1.0 < full_model.body_mass.sum() < 20.0

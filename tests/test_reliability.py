@@ -155,13 +155,28 @@ def test_a_run_from_before_a_component_gained_options_resumes(tmp_path):
     assert changed.returncode == 2 and "network.recurrent_hidden (False -> True)" in changed.stderr
 
 
+def _inside_the_last_chunk(path) -> int:
+    """A byte offset halfway through the chunk that holds the post-evaluation (after the generations' chunks)."""
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+
+    topics, ends = {}, {}
+    with open(path, "rb") as stream:
+        for record in StreamReader(stream, skip_magic=False).records:
+            if isinstance(record, Channel):
+                topics[record.id] = record.topic
+            elif isinstance(record, Message):  # read a chunk at a time: tell() is the end of its chunk
+                ends[topics[record.channel_id]] = stream.tell()
+    return (ends["/farsa/best"] + ends["/farsa/post_evaluation"]) // 2
+
+
 def test_a_torn_log_is_read_and_recovered(tmp_path):
     run_dir = tmp_path / "run"
     assert run_farsa(RUN[:-1] + ["algorithm.generations=3", f"hydra.run.dir={run_dir}"], cwd=tmp_path).returncode == 0
     whole = (run_dir / "run.mcap").read_bytes()
     torn_dir = tmp_path / "torn"
     torn_dir.mkdir()
-    (torn_dir / "run.mcap").write_bytes(whole[: int(len(whole) * 0.85)])  # the summary is gone
+    (torn_dir / "run.mcap").write_bytes(whole[:_inside_the_last_chunk(run_dir / "run.mcap")])  # it and the summary are gone
     run = open_run(torn_dir)
     assert run.torn and run.generations["generation"].tolist() == [0, 1, 2]
     result = subprocess.run([sys.executable, "-m", "farsa.recover", str(torn_dir / "run.mcap")], capture_output=True, text=True)

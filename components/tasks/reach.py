@@ -40,7 +40,7 @@ class SettleConfig:
     # a trial ends once every driven joint has moved slower than speed for `steps` control
     # steps in a row ("up to 17.5 s" in the paper); steps: 0 runs every trial to the end
     speed: float = ranged(0.1, ge=0, le=10000)  # deg/s
-    steps: int = ranged(10, ge=1, le=100000)
+    steps: int = ranged(10, ge=0, le=100000)
 
 
 @dataclasses.dataclass

@@ -64,6 +64,8 @@ class Icub(Robot):
         robot = mjcf.from_xml_string(model_builder.cached_xml(self.cfg.urdf_model), model_dir="")
         for link in constants.HULL_LINKS:  # one collision shape per link: its hull or its capsule
             robot.find("geom", f"{link}_capsule" if link in self.cfg.hull_links else f"{link}_hull").remove()
+            if link not in self.cfg.hull_links:
+                robot.find("mesh", f"{link}_hull").remove()  # an unused mesh would still be compiled and logged
         for geom in robot.find_all("geom"):
             geom.friction = list(self.cfg.link_friction)
         if self.cfg.right_hand:
