@@ -1,0 +1,5 @@
+- seed=2
+- engine.threads=1
+- algorithm.generations=100
+- resume=true
+- +experiment=icub_reach_grasp
