@@ -38,14 +38,16 @@ def neuron_clamp(lesion=(), clamp=None) -> dict[str, float]:
     return merged
 
 
-def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None):
-    """The run's experiment, as compiled for it, on `engine` if given, with `clamp` on the network."""
+def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None, threads: int = 0):
+    """The run's experiment, as compiled for it, on `engine` if given, with `clamp` on the network,
+    on `threads` of this machine (0: every core) whatever the run used: results do not depend on it."""
     from .experiment import Experiment
 
     cfg = run.config
     cfg.evaluator = {"name": "local"}  # a test or replay runs here, wherever the run evolved
     if engine:
         cfg.engine = engine_config(engine)
+    cfg.engine.threads = threads
     if clamp:
         cfg.network.clamp = {**(cfg.network.get("clamp") or {}), **clamp}
     return Experiment(cfg)
@@ -84,13 +86,15 @@ def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, ex
                         info={"generation": generation, "source": str(run.dir)})
 
 
-def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None):
+def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None,
+                             threads: int = 0):
     """action=test's figures: the run's candidates (its checkpoint's population and its champions,
-    as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated.
+    as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated, on
+    `threads` (0: every core).
     Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
     from . import checkpoint, selection
 
-    experiment = rebuild(record, engine=engine, clamp=clamp)
+    experiment = rebuild(record, engine=engine, clamp=clamp, threads=threads)
     stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
     state = stored["algorithm"] if stored else {}
     curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()

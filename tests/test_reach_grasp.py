@@ -243,15 +243,52 @@ def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
     assert "held_long" not in short and "held_long_rate" not in experiment.task.report({k: v[0] for k, v in short.items()})
 
 
-def test_action_test_prints_both_success_figures_and_the_table_by_area(tmp_path):
-    short = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=30", "task.hold_steps=2", "task.post_evaluation_trials=8",
+SHORT_RUN = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=30", "task.hold_steps=2", "task.post_evaluation_trials=8",
              "algorithm=cmaes", "algorithm.population=4", "engine.threads=1"]
-    done = run_farsa(short + ["algorithm.generations=1", f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path)
+
+
+@pytest.fixture(scope="module")
+def short_grasp_run(tmp_path_factory):
+    """A one-generation grasp run, evolved on one thread."""
+    where = tmp_path_factory.mktemp("short_grasp")
+    done = run_farsa(SHORT_RUN + ["algorithm.generations=1", f"hydra.run.dir={where / 'run'}"], cwd=where)
     assert done.returncode == 0, done.stderr[-2000:]
-    tested = run_farsa(short + ["action=test", f"test.run={tmp_path / 'run'}", f"hydra.run.dir={tmp_path / 'test'}"], cwd=tmp_path)
+    return where / "run"
+
+
+def test_action_test_prints_both_success_figures_and_the_table_by_area(short_grasp_run, tmp_path):
+    tested = run_farsa(SHORT_RUN + ["action=test", f"test.run={short_grasp_run}", f"hydra.run.dir={tmp_path / 'test'}"],
+                       cwd=tmp_path)
     assert tested.returncode == 0, tested.stderr[-2000:]
     out = tested.stdout
     assert "success_rate" in out and "held_long_rate" in out and "long_hold_s 5" in out and "lifted_rate" in out
     head = next(line for line in out.splitlines() if "success %" in line).split()
     assert head[:6] == ["area", "trials", "success", "%", "held_long", "%"]
     assert len([line for line in out.splitlines() if line.split()[:1] in (["0"], ["1"], ["2"], ["3"])]) == 4
+
+
+def _off_main_thread_share(work) -> float:
+    """The share of work()'s CPU time spent on threads other than this one."""
+    import time
+
+    process, main = time.process_time(), time.thread_time()
+    work()
+    process, main = time.process_time() - process, time.thread_time() - main
+    return (process - main) / process
+
+
+def test_a_re_test_runs_its_batch_on_the_threads_given_not_the_runs(short_grasp_run):
+    from farsa.rerun import select_and_post_evaluate
+
+    record = RunRecord(short_grasp_run)
+    assert record.config.engine.threads == 1
+    cfg = farsa.compose(SHORT_RUN[:2])
+    built = {}
+
+    def test_on(threads):
+        return lambda: built.update(zip(("report", "picked", "experiment"), select_and_post_evaluate(cfg, record, threads=threads)))
+
+    assert _off_main_thread_share(test_on(1)) < 0.05  # one thread: it all runs here
+    assert built["experiment"].engine.threads == 1
+    assert _off_main_thread_share(test_on(2)) > 0.2  # two: the physics is shared with a second thread
+    assert built["experiment"].engine.threads == 2
