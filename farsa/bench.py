@@ -1,4 +1,4 @@
-"""`python -m farsa.bench [--quick] [--out FILE]`: throughput, as ratios measured side by side.
+"""`python -m farsa.bench [--quick] [--out FILE] [--compare OLD.json]`: throughput, as ratios measured side by side.
 
 For each case it measures, in the same run:
 - farsa: a whole evaluation (sensors, network, actuators, engine) of a batch;
@@ -9,7 +9,8 @@ For each case it measures, in the same run:
 
 x_real_time is simulated seconds per wall second. ratio_vs_raw and ratio_vs_loop are
 farsa's control steps per second over the baseline's. The machine is shared and noisy:
-compare ratios, not absolute times.
+compare ratios, not absolute times. --compare OLD.json prints each row's rate against the
+same row of an earlier --out file (best made on the same machine): a regression in one command.
 """
 
 from __future__ import annotations
@@ -18,17 +19,23 @@ import argparse
 import copy
 import json
 import os
+import pathlib
+import sys
 import time
 
 import mujoco
 import mujoco.batch
 import numpy as np
 
+from . import checkpoint
 from . import compile as compile_experiment
 from . import compose
+from .errors import FarsaError
 from .progress import duration
 
 PAPER_REACH_SIM_S = 5000 * 40 * 400 * 17.5  # generations x individuals x trials x seconds
+# an evolved population: the paper-budget reach run at generation 5000 (its arms settle later than random ones)
+EVOLVED_REACH = pathlib.Path(__file__).resolve().parents[1] / "outputs" / "long-runs" / "reach-unsteady-urdf-farsa-ga-seed1"
 
 
 def _measure(function, repeats: int) -> float:
@@ -41,10 +48,17 @@ def _measure(function, repeats: int) -> float:
     return best
 
 
-def _farsa_rate(experiment, individuals: int, repeats: int) -> tuple[float, float, np.ndarray, float]:
+def evolved_population(experiment, run_dir=EVOLVED_REACH) -> np.ndarray:
+    """The genomes a run's next generation evaluates (parents and offspring), as its checkpoint asks."""
+    params, _ = experiment.make_algorithm().ask(checkpoint.load(run_dir)["algorithm"])
+    return params
+
+
+def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tuple[float, float, np.ndarray, float]:
     """(control steps per second, simulated seconds per second, the controls applied, the fraction
-    of the steps run; the rest ended early) of farsa."""
-    params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
+    of the steps run; the rest ended early) of farsa, on random genomes unless `params` are given."""
+    if params is None:
+        params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
     trials = experiment.training_trials(np.random.default_rng(1))
     experiment.evaluate(params, trials)  # warm up: allocation, JIT
     wall = _measure(lambda: experiment.evaluate(params, trials), repeats)
@@ -114,6 +128,8 @@ CASES = {
     # steps they skip count as done, since the results do not change (tests/test_engines.py)
     "reach-kinematic": (["+robot=icub", "+task=reach", "engine=kinematic", "task.settle.steps=0"], 40),
     "reach-kinematic+early-end": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
+    # the same trials for the 40 genomes of the paper-budget reach run's generation 5001 (EVOLVED_REACH)
+    "reach-kinematic+early-end+evolved": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
     # the same, stepped by farsa's step loop (numpy between the parts) instead of one compiled loop per trial
     "reach-kinematic+early-end+step-loop": (["+robot=icub", "+task=reach", "engine=kinematic", "engine.fused=false"], 40),
     "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
@@ -139,6 +155,9 @@ def run(quick: bool) -> list[dict]:
     cores = os.cpu_count() or 1
     rows = []
     for case, (overrides, individuals) in CASES.items():
+        if case.endswith("+evolved") and not (EVOLVED_REACH / "checkpoint.npz").exists():
+            print(f"{case:<38} skipped: no snapshot at {EVOLVED_REACH} (run from a checkout)", flush=True)
+            continue
         trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
         extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
         if quick:
@@ -149,7 +168,8 @@ def run(quick: bool) -> list[dict]:
             nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
             # best of several: a kinematic evaluation takes a fraction of a second, and one is at the mercy of the load
             repeats = (3 if "kinematic" in case else 1) if quick else 2
-            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats)
+            params = evolved_population(experiment) if case.endswith("+evolved") else None
+            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats, params)
             kinematic_only = ("engine.fused=",)  # the raw and loop baselines run MuJoCo physics of the same case
             physics = experiment if "dynamic" in case else compile_experiment(compose(
                 [o for o in cfg_overrides if not o.startswith(kinematic_only)] + ["engine=dynamic"]))
@@ -297,7 +317,26 @@ COMPARISONS = [
      "reach_grasp-dynamic+capsule-forearm", "reach_grasp-dynamic", False),
     ("Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:",
      "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False),
+    ("Reach trials of an evolved population (generation 5000) against random genomes, both ended once the arm is still:",
+     "reach-kinematic+early-end+evolved", "reach-kinematic+early-end", True),
 ]
+
+
+def compare(rows: list[dict], old_path: str) -> list[str]:
+    """Each row's rate (x_real_time) against the same case and threads in an earlier --out file."""
+    try:
+        old_rows = json.loads(pathlib.Path(old_path).read_text())
+    except (OSError, ValueError) as error:
+        raise FarsaError(f"--compare {old_path}: cannot read it as a bench --out file ({error})") from None
+    old = {(row.get("case"), row.get("threads")): row for row in old_rows if isinstance(row, dict) and "x_real_time" in row}
+    lines = ["", f"Against {old_path} (this run's x_real_time over that run's; below 1: slower now):"]
+    for row in rows:
+        key = (row.get("case"), row.get("threads"))
+        if key in old and old[key]["x_real_time"] > 0 and "x_real_time" in row:
+            lines.append(f"  {key[0]:<38} {key[1]} thread(s): {row['x_real_time'] / old[key]['x_real_time']:.2f}x")
+        elif "x_real_time" in row:
+            lines.append(f"  {key[0]:<38} {key[1]} thread(s): new (not in {old_path})")
+    return lines
 
 
 def comparisons(rows: list[dict]) -> list[str]:
@@ -321,11 +360,18 @@ def budget(rows: list[dict]) -> list[str]:
     return lines
 
 
-def main(argv=None) -> None:
+def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m farsa.bench", description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small batches and short trials: a few minutes")
     parser.add_argument("--out", help="write the rows as JSON to this file")
+    parser.add_argument("--compare", metavar="OLD.json", help="print each row's rate against this earlier --out file")
     args = parser.parse_args(argv)
+    if args.compare:
+        try:
+            compare([], args.compare)  # an unreadable file is refused before minutes of measuring
+        except FarsaError as err:
+            print(f"farsa.bench: error: {err}", file=sys.stderr)
+            return 2
     print(f"{'case':<38}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
           f"{'ratio_vs_replay':>16}")
     rows = run(args.quick)
@@ -353,12 +399,13 @@ def main(argv=None) -> None:
     if not warp_rows:
         print('  skipped: needs a CUDA GPU and pip install -e ".[gpu]"')
     rows += warp_rows
-    print("\n".join(comparisons(rows) + budget(rows)))
+    print("\n".join(comparisons(rows) + budget(rows) + (compare(rows, args.compare) if args.compare else [])))
     if args.out:
         with open(args.out, "w") as stream:
             json.dump(rows, stream, indent=1)
         print(f"wrote {args.out}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -229,7 +229,7 @@ class Sensor(Device, abc.ABC):
         """Write this sensor's (rows, size) values, in [0, 1], into out."""
 
     def kernel(self) -> Kernel | None:
-        """`read` for one simulation: function(b, site_xpos, out (size,), args); None: none."""
+        """`read` for simulation b: function(b, site_xpos, out (nsim, size), args) fills out[b]; None: none."""
         return None
 
 
@@ -239,7 +239,7 @@ class Actuator(Device, abc.ABC):
         """Apply motor-neuron outputs, (rows, size) in [0, 1], to the simulations."""
 
     def kernel(self) -> Kernel | None:
-        """`write` for one simulation: function(b, command (size,), ctrl (nsim, nu), args); None: none."""
+        """`write` for simulation b: function(b, command (nsim, size), ctrl (nsim, nu), args) applies command[b]; None: none."""
         return None
 
 
@@ -335,7 +335,8 @@ class Neuron(Component, abc.ABC):
         """Output from net input (P, T, n), the previous output and per-neuron params (P, 1, n, k)."""
 
     def kernel(self):
-        """`activate` for one neuron, compiled: a numba function (net, previous, params (k,)) -> output; None: none."""
+        """`activate` for one neuron, compiled: a numba function (net, previous, params (P, n, k), p, j) -> output,
+        params[p, j] its own; None: none."""
         return None
 
 
@@ -375,8 +376,9 @@ class Network(Component, abc.ABC):
         return np.zeros(0)
 
     def kernel(self) -> Kernel | None:
-        """After load: `step` for one row, function(b, inputs (n_in,), outputs (n_out,), args),
-        keeping its state in arrays of args; None: none."""
+        """After load: `step` for row b, function(b, inputs (rows, n_in), outputs (rows, n_out), args),
+        keeping its state in arrays of args; None: none. Whole arrays and an index, not row views:
+        a view made per call costs more than the arithmetic of a small network."""
         return None
 
     def neuron_labels(self) -> list[str]:

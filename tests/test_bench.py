@@ -53,4 +53,31 @@ def test_bench_quick_writes_json_rows(tmp_path):
         # (1.3-2.6x measured on 4 s trials; a fused loop that fell back to the step loop would be 1x)
         assert speed["reach-kinematic+early-end", threads] > 1.15 * speed["reach-kinematic+early-end+step-loop", threads]
         assert speed["discrimination-kinematic2d", threads] > 3 * speed["discrimination-dynamic", threads]
+        # an evolved population's arms settle later than random ones (77 % of the steps against 38 % measured)
+        assert steps_run["reach-kinematic+early-end+evolved", threads] > steps_run["reach-kinematic+early-end", threads]
+    assert "an evolved population" in result.stdout
+
+
+def test_compare_prints_each_rows_rate_against_an_earlier_run(tmp_path):
+    from farsa import bench
+
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps([{"case": "reach-kinematic", "threads": 1, "x_real_time": 200.0},
+                               {"case": "reach-kinematic", "threads": 2, "x_real_time": 400.0}]))
+    rows = [{"case": "reach-kinematic", "threads": 1, "x_real_time": 300.0},
+            {"case": "reach-kinematic", "threads": 2, "x_real_time": 200.0},
+            {"case": "reach-dynamic", "threads": 1, "x_real_time": 10.0}]
+    lines = bench.compare(rows, str(old))
+    assert any("reach-kinematic" in line and "1 thread(s): 1.50x" in line for line in lines)
+    assert any("reach-kinematic" in line and "2 thread(s): 0.50x" in line for line in lines)
+    assert any("reach-dynamic" in line and "new" in line for line in lines)
+
+
+def test_compare_refuses_an_unreadable_file_before_measuring(tmp_path):
+    broken = tmp_path / "old.json"
+    broken.write_text("{not json")
+    result = subprocess.run([sys.executable, "-m", "farsa.bench", "--compare", str(broken)], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert result.stderr.count("\n") == 1 and str(broken) in result.stderr
 

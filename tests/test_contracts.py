@@ -230,7 +230,7 @@ def test_every_neuron_outputs_0_1_of_the_right_shape(kind, name):
     kernel = neuron.kernel()  # the fused loop's one-neuron version, where there is one, agrees
     if kernel is not None:
         each = params if params is not None else np.zeros((2, 1, 4, 0))
-        one = [[[kernel(net[p, t, i], 0.5, each[p, 0, i]) for i in range(4)] for t in range(3)] for p in range(2)]
+        one = [[[kernel(net[p, t, i], 0.5, each[:, 0], p, i) for i in range(4)] for t in range(3)] for p in range(2)]
         np.testing.assert_allclose(one, out, rtol=1e-12, atol=1e-15)
 
 

@@ -39,7 +39,7 @@ class JointAngle(JointServo):
 @numba.njit(cache=True)
 def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step, gain, control_dt = args
-    for j in range(command.shape[0]):
-        desired = low[j] + command[j] * (high[j] - low[j])
+    for j in range(command.shape[1]):
+        desired = low[j] + command[b, j] * (high[j] - low[j])
         speed = gain * (desired - target[b, j]) * control_dt / max_step
         apply_one(b, j, min(max(speed, -1.0), 1.0), ctrl, target, ctrl_ids, low, high, max_step)

@@ -30,5 +30,5 @@ class JointVelocity(JointServo):
 @numba.njit(cache=True)
 def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step = args
-    for j in range(command.shape[0]):
-        apply_one(b, j, 2.0 * command[j] - 1.0, ctrl, target, ctrl_ids, low, high, max_step)
+    for j in range(command.shape[1]):
+        apply_one(b, j, 2.0 * command[b, j] - 1.0, ctrl, target, ctrl_ids, low, high, max_step)

@@ -156,9 +156,9 @@ def _trials(first, stride, steps, qpos, qvel, ctrl, mocap_pos, xpos, xmat, site_
     step, task."""
     for b in range(first, qpos.shape[0], stride):
         for step in range(steps):
-            sense(b, site_xpos, inputs[b], sense_args)
-            think(b, inputs[b], outputs[b], think_args)
-            act(b, outputs[b], ctrl, act_args)
+            sense(b, site_xpos, inputs, sense_args)
+            think(b, inputs, outputs, think_args)
+            act(b, outputs, ctrl, act_args)
             for j in range(len(servo_qpos)):  # ideal servos: the angle is the target
                 previous = qpos[b, servo_qpos[j]]
                 qpos[b, servo_qpos[j]] = ctrl[b, j]

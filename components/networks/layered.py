@@ -307,17 +307,17 @@ def _step_kernel(activate):
     def step(b, x, out, args):  # pragma: no cover - compiled
         copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
         p, h = b // copies, hidden.shape[1]
-        layer = hidden[b] if h else x  # what feeds the motors
         for j in range(h):
             net = 0.0
-            for i in range(x.shape[0]):
-                net += x[i] * w_in[p, i, j]
-            hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params[p, j])
-        for k in range(out.shape[0]):
+            for i in range(x.shape[1]):
+                net += x[b, i] * w_in[p, i, j]
+            hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params, p, j)
+        layer = hidden if h else x  # what feeds the motors
+        for k in range(out.shape[1]):
             net = 0.0
-            for j in range(layer.shape[0]):
-                net += layer[j] * w_out[p, j, k]
-            out[k] = logistic_one(net + b_out[p, k])
-            motor[b, k] = out[k]
+            for j in range(layer.shape[1]):
+                net += layer[b, j] * w_out[p, j, k]
+            out[b, k] = logistic_one(net + b_out[p, k])
+            motor[b, k] = out[b, k]
 
     return step

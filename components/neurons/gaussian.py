@@ -18,5 +18,5 @@ class Gaussian(Neuron):
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return np.exp(-net * net)

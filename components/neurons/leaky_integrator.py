@@ -28,6 +28,6 @@ class LeakyIntegrator(Neuron):
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
-    alpha = min(abs(params[0]) / PARAMETER_RANGE, 1.0)
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
+    alpha = min(abs(params[p, j, 0]) / PARAMETER_RANGE, 1.0)
     return alpha * previous + (1.0 - alpha) * logistic_one(net)

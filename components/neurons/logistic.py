@@ -18,7 +18,7 @@ def logistic_one(z):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return logistic_one(net)
 
 

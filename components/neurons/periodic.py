@@ -18,5 +18,5 @@ class Periodic(Neuron):
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return 0.5 * (np.sin(2.0 * np.pi * (net + 0.25)) + 1.0)

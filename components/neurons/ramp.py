@@ -18,5 +18,5 @@ class Ramp(Neuron):
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return min(max((net + 1.0) * 0.5, 0.0), 1.0)

@@ -16,5 +16,5 @@ class Threshold(Neuron):
 
 
 @numba.njit(cache=True)
-def _activate_one(net, previous, params):  # pragma: no cover - compiled
+def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return 1.0 if net > 0.0 else 0.0

@@ -85,4 +85,4 @@ def _read_one(b, site_xpos, out, args):  # pragma: no cover - compiled
     for axis in range(3):
         start = base[axis] if origin < 0 else site_xpos[b, origin, axis]
         value = (site_xpos[b, point, axis] - start - low[axis]) * scale[axis]
-        out[axis] = min(max(value, 0.0), 1.0)
+        out[b, axis] = min(max(value, 0.0), 1.0)
