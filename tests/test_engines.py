@@ -102,3 +102,19 @@ def test_fused_trials_give_way_to_the_step_loop_for_a_clamp():
         experiment = farsa.compile(farsa.compose(REACH + [f"engine.fused={fused}", "+network.clamp={motor.0: 0.5}"]))
         results.append(experiment.evaluate(params, experiment.training_trials(np.random.default_rng(2)))[1])
     np.testing.assert_array_equal(results[0], results[1])  # both ran the step loop
+
+
+@pytest.mark.parametrize("task", [["+task=reach", "task.trials=4", "task.duration_s=2"],
+                                  ["+task=reach_grasp", "task.trial_steps=40", "task.hold_steps=5"]])
+def test_a_persistent_batch_gives_the_same_figures_to_the_last_bit(task):
+    """engine.persistent (the default) only skips recomputing the positions the last step left."""
+    results = []
+    for persistent in (True, False):
+        experiment = farsa.compile(farsa.compose(["+robot=icub", *task, "engine=dynamic", f"engine.persistent={persistent}"]))
+        assert experiment.engine.describe()["persistent"] is persistent
+        params = np.random.default_rng(3).uniform(-5, 5, (3, experiment.num_parameters))
+        _, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(4)))
+        assert experiment.simulation.batch.persistent is persistent
+        results.append((per_trial, experiment.simulation.qpos.copy()))
+    np.testing.assert_array_equal(results[0][0], results[1][0])
+    np.testing.assert_array_equal(results[0][1], results[1][1])

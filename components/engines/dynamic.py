@@ -2,7 +2,11 @@
 
 Each control step is `substeps` calls of mj_step, run in C on `threads` threads (0: all
 cores); results are bit-identical at any thread count. Positions are recomputed after
-each control step (stage mjSTAGE_POS), so sensors read the current state.
+each control step (stage mjSTAGE_POS), so sensors read the current state. The batch is
+persistent (one MjData per simulation), so the next step starts from those positions
+instead of computing them again: measured on the dynamic reach, farsa at 0.89-0.91 of raw
+stepping without it and 0.96-0.99 with it, bit for bit the same results, for about 0.25 MB
+of memory touched per simulation (800 grasp simulations: 0.49 GB against 0.29 GB).
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ class DynamicEngineConfig(ComponentConfig):
     integrator: str = "implicitfast"
     cone: str = "elliptic"
     impratio: float = ranged(10.0, gt=0, le=1e6)
+    persistent: bool = True  # one MjData per simulation: no second position stage a step, more memory
 
 
 @register("engine", "dynamic")
@@ -68,7 +73,7 @@ class DynamicEngine(Engine):
         return self.cfg.threads or os.cpu_count() or 1
 
     def start(self, model: mujoco.MjModel, nsim: int, fields=()) -> "DynamicSimulation":
-        return DynamicSimulation(model, nsim, self.threads, self.substeps, fields)
+        return DynamicSimulation(model, nsim, self.threads, self.substeps, fields, self.cfg.persistent)
 
     def describe(self) -> dict:
         return {
@@ -77,16 +82,17 @@ class DynamicEngine(Engine):
             "substeps_per_control_step": self.substeps,
             "threads": self.threads,
             "integrator": self.cfg.integrator,
+            "persistent": self.cfg.persistent,
         }
 
 
 class DynamicSimulation(Simulation):
     """nsim MjData in one mujoco.batch.Batch; the arrays are live views of the batch."""
 
-    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, substeps: int, fields=()):
+    def __init__(self, model: mujoco.MjModel, nsim: int, threads: int, substeps: int, fields=(), persistent: bool = True):
         self.model, self.nsim, self.threads, self.substeps = model, nsim, threads, substeps
         self.control_step = substeps * model.opt.timestep * 0.999  # the clock's least advance per step: less means a reset
-        self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=threads)
+        self.batch = mujoco.batch.Batch(model, nsim=nsim, nthread=threads, persistent=persistent)
         self.qpos = self.batch.bind("qpos")
         self.qvel = self.batch.bind("qvel")
         self.ctrl = self.batch.bind("ctrl")

@@ -10,3 +10,4 @@ threads: 0       # 0: all cores
 integrator: implicitfast
 cone: elliptic
 impratio: 10.0
+persistent: true  # one MjData per simulation: steps start from the positions the last one computed (faster, more memory)
