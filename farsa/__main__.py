@@ -89,7 +89,7 @@ def run(cfg: DictConfig) -> int:
 # keys that may change on resume: they do not change how the run evolves (selection: only
 # which genome its end post-evaluates)
 RESUMABLE_CHANGES = ("algorithm.generations", "resume", "engine.threads", "action", "test.run", "test.engine", "test.lesion",
-                     "test.clamp", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial",
+                     "test.clamp", "test.genome", "replay.on_improvement", "replay.at_end", "replay.every", "replay.trial",
                      "selection.parents", "selection.champions", "evaluator")
 
 
@@ -150,9 +150,13 @@ def _test(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     record = RunRecord(cfg.test.run)
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
     report, picked, experiment = select_and_post_evaluate(cfg, record, engine=cfg.test.engine, clamp=clamp,
-                                                          threads=int(cfg.engine.threads))
-    changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp)) if v]
-    print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
+                                                          threads=int(cfg.engine.threads), genome=cfg.test.genome)
+    changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp),
+                                                                      ("test.genome", cfg.test.genome)) if v]
+    if cfg.test.genome is not None:
+        print(f"testing {picked['winner_source']} (test.genome={cfg.test.genome}: no selection)")
+    else:
+        print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
     if tables(report):
         print(tables(report))

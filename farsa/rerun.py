@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.resources
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from .errors import FarsaError, closest
@@ -86,11 +87,27 @@ def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, ex
                         info={"generation": generation, "source": str(run.dir)})
 
 
+def fixed_genome(spec: str, record: RunRecord, experiment, state: dict) -> tuple[str, np.ndarray]:
+    """test.genome: (its source, the genome) for generation:K or candidate:K."""
+    kind, _, index = str(spec).partition(":")
+    if kind not in ("generation", "candidate") or not index.strip().isdigit():
+        raise FarsaError(f"test.genome={spec}: give generation:K (that generation's champion) or candidate:K "
+                         f"(the final population's K-th candidate), K a whole number; or null for the run's result")
+    k = int(index)
+    if kind == "generation":
+        return f"generation {k} champion", record.best_genome(k)
+    found = experiment.make_algorithm().candidates(state) if state.get("best_params") is not None else []
+    if not 0 <= k < len(found):
+        have = f"candidates 0..{len(found) - 1}" if len(found) else "no checkpoint with a final population"
+        raise FarsaError(f"test.genome={spec}: {record.dir} has {have}; or use generation:K")
+    return f"final candidate {k}", np.asarray(found[k], dtype=float)
+
+
 def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None,
-                             threads: int = 0):
+                             threads: int = 0, genome: str | None = None):
     """action=test's figures: the run's candidates (its checkpoint's population and its champions,
     as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated, on
-    `threads` (0: every core).
+    `threads` (0: every core); with `genome` (test.genome), that one individual, not selected.
     Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
     from . import checkpoint, selection
 
@@ -98,8 +115,12 @@ def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, 
     stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
     state = stored["algorithm"] if stored else {}
     curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
-    found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
-    chosen, picked = selection.select(experiment, found, curriculum)
+    if genome is not None:
+        source, chosen = fixed_genome(genome, record, experiment, state)
+        picked = {"trials": 0, "winner": 0, "winner_source": source, "candidates": [{"source": source}]}
+    else:
+        found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
+        chosen, picked = selection.select(experiment, found, curriculum)
     return experiment.post_evaluate(chosen, curriculum=curriculum) | {"genome": [float(x) for x in chosen]}, picked, experiment
 
 

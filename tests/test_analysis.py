@@ -319,3 +319,23 @@ def test_a_replay_on_disk_is_whole_or_absent(tmp_path, monkeypatch):
     write_replay(target, experiment.model, trial, 0)
     assert target.exists() and not target.with_suffix(".mcap.partial").exists()
     assert read_replay(target).fitness == trial.fitness
+
+
+def test_action_test_tests_the_individual_named_by_test_genome(reach_run, tmp_path):
+    """test.genome: the genome on the workbench's screen, tested as it is, without the selection."""
+    base = REACH + ["action=test", f"test.run={reach_run}"]
+    record = open_run(reach_run)
+    first = record.best[0]
+    champion = run_farsa(base + ["test.genome=generation:0", f"hydra.run.dir={tmp_path / 'g0'}"], cwd=tmp_path)
+    assert champion.returncode == 0, champion.stderr[-2000:]
+    assert "testing generation 0 champion (test.genome=generation:0: no selection)" in champion.stdout
+    logged = open_run(tmp_path / "g0").post_evaluation
+    assert logged["genome"] == pytest.approx(first["genome"]) and logged["selected"] == "generation 0 champion"
+    candidate = run_farsa(base + ["test.genome=candidate:3", f"hydra.run.dir={tmp_path / 'c3'}"], cwd=tmp_path)
+    assert candidate.returncode == 0, candidate.stderr[-2000:]
+    assert open_run(tmp_path / "c3").post_evaluation["selected"] == "final candidate 3"
+    for spec, says in (("generation:999", "has no generation 999"), ("candidate:99", "has candidates 0..19"),
+                       ("champion:1", "give generation:K")):
+        bad = run_farsa(base + [f"test.genome={spec}"], cwd=tmp_path)
+        assert bad.returncode == 2 and says in bad.stderr.strip().splitlines()[-1], bad.stderr[-500:]
+        assert "Traceback" not in bad.stderr

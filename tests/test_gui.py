@@ -192,7 +192,10 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
         assert "<svg" in bench.drawing.content and "motors:" in bench.status.content
         if kind == "reach_grasp":
             assert set("DTOCQG") <= set(frame.terms) and frame.terms["D"] == 0.0  # D counts from the trial's end
+            assert "action=test" in bench.changes.content and "test.genome" not in bench.changes.content  # the run's result
             bench.pick.value = bench.pick.options[-1]  # a champion: post-evaluated as it is, no selection
+            bench.load()  # the suggested command tests the individual on screen
+            assert "test.genome=generation:0" in bench.changes.content, bench.changes.content
             bench._post_evaluate()
             shown = bench.evaluated.content
             assert "**success_rate" in shown and "held_long_rate" in shown and "lifted_rate" in shown

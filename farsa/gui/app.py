@@ -118,6 +118,7 @@ class Workbench:
         self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum, on_frame=self._show)
         self.live.speed = self.speed.value
         self.trials_count = count
+        self.changes.content = self.describe_changes()  # the command line names the individual loaded
 
     def _control(self, action: str) -> None:
         live = self.live
@@ -143,8 +144,6 @@ class Workbench:
         self.changes.content = self.describe_changes()
 
     def describe_changes(self) -> str:
-        if not self.clamp:
-            return "no lesions or clamps"
         lesions = [k for k, v in self.clamp.items() if v == 0.0]
         drives = {k: v for k, v in self.clamp.items() if v != 0.0}
         words = ([f"lesioned: {', '.join(lesions)}"] if lesions else []) + \
@@ -153,7 +152,16 @@ class Workbench:
         flags += ["'test.clamp={" + ",".join(f"{k}:{v:g}" for k, v in drives.items()) + "}'"] if drives else []
         cfg = self.record.config
         command = f"python -m farsa +robot={cfg.robot.name} +task={cfg.task.name} action=test test.run={self.run_dir}"
-        return "; ".join(words) + f"  \non the command line: `{command} {' '.join(flags)}`"
+        return ("; ".join(words) or "no lesions or clamps") + f"  \non the command line: `{' '.join([command, *self.genome_flag(), *flags])}`"
+
+    def genome_flag(self) -> list[str]:
+        """test.genome for the individual on screen, so that the command tests what the page shows."""
+        label = self.pick.value
+        if label.startswith("final candidate "):
+            return [f"test.genome=candidate:{label.split()[2]}"]
+        if label.startswith("generation "):
+            return [f"test.genome=generation:{label.split()[1]}"]
+        return []  # the run's result: action=test selects it as the run did
 
     # -- what the page shows -----------------------------------------------------------------
     def _show(self, frame) -> None:
