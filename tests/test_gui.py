@@ -229,3 +229,12 @@ def test_a_sweep_shows_each_conditions_curves_and_explores_a_job(tmp_path):
         server.stop()
     with pytest.raises(Exception, match="jobs 0..3"):
         _run_of(sweep, 9)
+
+
+def test_the_config_panel_scrolls_and_shows_help_texts_as_text(reach_run):
+    from farsa.gui.app import config_table
+
+    html = config_table(RunRecord(reach_run).config)
+    assert html.startswith('<div style="max-height: 60vh; overflow: auto">')  # a wide table scrolls inside the panel
+    assert "&lt;run dir&gt;/replays/" in html and "<run dir>" not in html  # the replay key's help, escaped
+    assert html.count("<tr>") > 50 and "task.trials" in html

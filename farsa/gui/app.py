@@ -101,7 +101,7 @@ class Workbench:
             gui.add_button("post-evaluate with these lesions and clamps").on_click(lambda _: self._post_evaluate())
             self.evaluated = gui.add_markdown("")
         with gui.add_folder("Configuration", expand_by_default=False):
-            gui.add_markdown(config_table(self.record.config))
+            gui.add_html(config_table(self.record.config))
         self._draw_curves()
 
     # -- controls --------------------------------------------------------------------------
@@ -190,13 +190,7 @@ class Workbench:
         data = (np.arange(len(values), dtype=float),) + tuple(values[:, k] for k in range(values.shape[1]))
         series = (uplot.Series(label="step"),) + tuple(uplot.Series(label=name, stroke=_colour(k), width=1)
                                                       for k, name in enumerate(labels))
-        if self.monitor is None or len(self.monitor.series) != len(series):
-            if self.monitor is not None:
-                self.monitor.remove()
-            with self.monitor_folder:
-                self.monitor = self.server.gui.add_uplot(data, series, title="neuron outputs", aspect=1.6)
-        else:
-            self.monitor.data = data
+        self.monitor = self._plot(self.monitor, self.monitor_folder, data, series, "neuron outputs", "control step", "output")
 
     def _draw_curves(self) -> None:
         """The run's best and mean per generation; for a sweep, each condition's best, mean +- std over its seeds."""
@@ -222,13 +216,19 @@ class Workbench:
                     columns.append(values)
                     series.append(uplot.Series(label=f"{name}{part}", stroke=_colour(k), width=width))
             data, series, title = tuple(columns), tuple(series), f"best fitness per condition, mean +- std over seeds"
-        if self.curves is None or len(self.curves.series) != len(series):
-            if self.curves is not None:
-                self.curves.remove()
-            with self.curves_folder:
-                self.curves = self.server.gui.add_uplot(data, series, title=title, aspect=1.6)
-        else:
-            self.curves.data = data
+        self.curves = self._plot(self.curves, self.curves_folder, data, series, title, "generation", "fitness")
+
+    def _plot(self, handle, folder, data, series, title: str, x_label: str, y_label: str):
+        """A chart of numbers (not clock times) against steps or generations, its axes labelled; redrawn in
+        place while its series stay the same."""
+        if handle is not None and len(handle.series) == len(series):
+            handle.data = data
+            return handle
+        if handle is not None:
+            handle.remove()
+        with folder:
+            return self.server.gui.add_uplot(data, series, title=title, aspect=1.6, scales={"x": {"time": False}},
+                                             axes=({"label": x_label}, {"label": y_label}))
 
     def _follow_the_run(self) -> None:
         """Read the log again every few seconds: a run still evolving grows its curves."""
@@ -272,8 +272,11 @@ class Workbench:
 
 
 def config_table(cfg) -> str:
-    """The run's resolved config as a table: each key, its value, its type, the rule it must meet where a
-    component checks it, and its help (the shipped YAML's comment)."""
+    """The run's resolved config as an HTML table that scrolls within the panel: each key, its value, its
+    type, the rule it must meet where a component checks it, and its help (the shipped YAML's comment),
+    every text escaped (a help's "<run dir>" is text, not a tag)."""
+    from html import escape
+
     from omegaconf import OmegaConf
 
     from ..config import key_help
@@ -282,21 +285,29 @@ def config_table(cfg) -> str:
     helps = key_help(cfg)
     rows = []
 
+    def row(cells, bold=False):
+        cells = [f"<b>{escape(c)}</b>" if bold and c else escape(c) for c in cells]
+        rows.append("<tr>" + "".join(f'<td style="{CELL}">{c}</td>' for c in cells) + "</tr>")
+
     def walk(tree, prefix):
         for key, value in tree.items():
             name = f"{prefix}{key}"
             if isinstance(value, dict) and value:
                 if name in helps:
-                    rows.append(f"| **{name}** | | | | {helps[name]} |")
+                    row([name, "", "", "", helps[name]], bold=True)
                 walk(value, f"{name}.")
             else:
-                shown = str(value).replace("|", "\\|")
+                shown = str(value)
                 shown = shown if len(shown) < 60 else shown[:57] + "..."
-                rule = RULES.get(name, "")
-                rows.append(f"| {name} | `{shown}` | {type(value).__name__} | {rule} | {helps.get(name, '').replace('|', '/')} |")
+                row([name, shown, type(value).__name__, RULES.get(name, ""), helps.get(name, "")])
 
     walk(OmegaConf.to_container(cfg, resolve=True), "")
-    return "| key | value | type | must be | help |\n|---|---|---|---|---|\n" + "\n".join(rows)
+    head = "".join(f'<th style="{CELL}">{h}</th>' for h in ("key", "value", "type", "must be", "help"))
+    return (f'<div style="max-height: 60vh; overflow: auto"><table style="font-size: 11px; border-collapse: collapse">'
+            f"<tr>{head}</tr>{''.join(rows)}</table></div>")
+
+
+CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; overflow-wrap: anywhere"
 
 
 def _colour(k: int) -> str:
