@@ -130,7 +130,12 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             assert len(free) == 6 and free[0] != 0.25
             # drive motor.0 by hand: from the next step its output is the slider's
             page.get_by_text("Lesions and mixer").click()
-            _choose(page, "motor.0", "drive")
+            # one name per neuron: the network view's labels are the mixer's (and the monitor's)
+            drawn = page.locator("svg text").all_text_contents()
+            assert "sensor.0 target-l_palm.x" in drawn and "motor.0 torso_yaw" in drawn, drawn
+            for name in ("sensor.0 target-l_palm.x", "hidden.3", "motor.5 l_elbow"):
+                assert page.get_by_label(name, exact=True).count() == 1, name
+            _choose(page, "motor.0 torso_yaw", "drive")
             box = page.locator("label", has_text="motor.0 output").first.locator("xpath=ancestor::div[2]").locator("input").last
             box.fill("0.25")  # the slider's number box
             box.press("Enter")
@@ -138,7 +143,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.get_by_role("button", name="step", exact=True).click()
             page.wait_for_function("() => document.body.innerText.includes('motors: 0.250')", timeout=30000)
             assert _motors(page)[0] == 0.25
-            _choose(page, "motor.0", "free")
+            _choose(page, "motor.0 torso_yaw", "free")
             # lesion hidden.0 through the page and post-evaluate: the CLI's lesion gives the same figure
             _choose(page, "hidden.0", "lesion")
             page.get_by_text("test.lesion=[hidden.0]").first.wait_for(timeout=30000)
@@ -238,3 +243,16 @@ def test_the_config_panel_scrolls_and_shows_help_texts_as_text(reach_run):
     assert html.startswith('<div style="max-height: 60vh; overflow: auto">')  # a wide table scrolls inside the panel
     assert "&lt;run dir&gt;/replays/" in html and "<run dir>" not in html  # the replay key's help, escaped
     assert html.count("<tr>") > 50 and "task.trials" in html
+
+
+def test_every_view_names_a_neuron_the_same_way(reach_run):
+    from farsa.gui import network_view
+
+    experiment = rebuild(RunRecord(reach_run))
+    experiment.network.load(np.zeros((1, experiment.num_parameters)), 1)
+    names = network_view.neuron_names(experiment.network)
+    assert list(names) == experiment.network.neuron_labels()  # the command line's labels, in order
+    assert names["sensor.2"] == "sensor.2 target-l_palm.z" and names["motor.2"] == "motor.2 l_shoulder_roll"
+    assert names["hidden.1"] == "hidden.1"
+    drawing = network_view.svg(experiment.network, np.zeros(3), np.zeros(4), np.zeros(6), {})
+    assert all(f">{name}</text>" in drawing for name in names.values())  # whole, never cut

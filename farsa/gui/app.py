@@ -89,13 +89,13 @@ class Workbench:
             self.changes = gui.add_markdown("no lesions or clamps")
         with gui.add_folder("Lesions and mixer", expand_by_default=False):
             self.neuron_controls = {}
-            for label in self.network.neuron_labels():
-                mode = gui.add_dropdown(label, MODES, initial_value="free")
+            for label, name in network_view.neuron_names(self.network).items():
+                mode = gui.add_dropdown(name, MODES, initial_value="free")
                 value = gui.add_slider(f"{label} output", min=0.0, max=1.0, step=0.01, initial_value=0.5)
                 mode.on_update(lambda _, name=label: self._set_neuron(name))
                 value.on_update(lambda _, name=label: self._set_neuron(name))
                 self.neuron_controls[label] = (mode, value)
-        self.monitor_folder, self.monitor = gui.add_folder("Neurons monitor"), None
+        self.monitor_folder, self.monitor = gui.add_folder("Neurons monitor"), {}
         self.curves_folder, self.curves = gui.add_folder("Curves"), None
         with gui.add_folder("Post-evaluate"):
             gui.add_button("post-evaluate with these lesions and clamps").on_click(lambda _: self._post_evaluate())
@@ -181,16 +181,24 @@ class Workbench:
         self._draw_monitor()
 
     def _draw_monitor(self) -> None:
+        """Small multiples: the sensors', the hidden neurons' and the motors' outputs over the trial, one
+        chart a layer, each trace under the neuron's name."""
         import viser.uplot as uplot
 
         values = np.array(self.trace)
-        labels = [f"sensor.{k}" for k in range(self.network.n_in)] + \
-                 [f"hidden.{j}" for j in range(values.shape[1] - self.network.n_in - self.network.n_out)] + \
-                 [f"motor.{k}" for k in range(self.network.n_out)]
-        data = (np.arange(len(values), dtype=float),) + tuple(values[:, k] for k in range(values.shape[1]))
-        series = (uplot.Series(label="step"),) + tuple(uplot.Series(label=name, stroke=_colour(k), width=1)
-                                                      for k, name in enumerate(labels))
-        self.monitor = self._plot(self.monitor, self.monitor_folder, data, series, "neuron outputs", "control step", "output")
+        names = list(network_view.neuron_names(self.network).values())
+        n_in, n_out = self.network.n_in, self.network.n_out
+        layers = {"sensors": (0, n_in), "hidden neurons": (n_in, values.shape[1] - n_out), "motors": (values.shape[1] - n_out,
+                                                                                                      values.shape[1])}
+        steps = np.arange(len(values), dtype=float)
+        for layer, (first, end) in layers.items():
+            if end <= first:
+                continue
+            data = (steps,) + tuple(values[:, k] for k in range(first, end))
+            series = (uplot.Series(label="step"),) + tuple(uplot.Series(label=names[k], stroke=_colour(k - first), width=1)
+                                                          for k in range(first, end))
+            self.monitor[layer] = self._plot(self.monitor.get(layer), self.monitor_folder, data, series, layer, "control step",
+                                             "output")
 
     def _draw_curves(self) -> None:
         """The run's best and mean per generation; for a sweep, each condition's best, mean +- std over its seeds."""

@@ -9,6 +9,18 @@ import html
 import numpy as np
 
 
+def neuron_names(network) -> dict[str, str]:
+    """label -> the one name the page shows for that neuron everywhere (view, monitor, mixer): the
+    clamp label the command line takes, then what the sensor or motor declares it outputs."""
+    declared = {"sensor": list(network.inputs), "motor": list(network.outputs)}
+    names = {}
+    for label in network.neuron_labels():
+        layer, index = label.split(".")
+        outputs = declared.get(layer, [])
+        names[label] = f"{label} {outputs[int(index)].split(':')[-1]}" if int(index) < len(outputs) else label
+    return names
+
+
 def connections(network) -> list[tuple[str, int, str, int, float]]:
     """(from layer, index, to layer, index, weight) of the loaded network's first genome."""
     found = []
@@ -37,9 +49,14 @@ def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, cl
         width: int = 380) -> str:
     layers = {"sensor": (list(network.inputs), sensors), "hidden": ([f"hidden.{j}" for j in range(len(hidden))], hidden),
               "motor": (list(network.outputs), motors)}
+    names = neuron_names(network)
     tallest = max(len(labels) for labels, _ in layers.values())
     row, height = 22, 22 * max(tallest, 1) + 20
-    columns = {"sensor": 80, "hidden": width // 2, "motor": width - 95}
+    # room for the whole names either side (about 5 px a character at this font size), never cut
+    left = 20 + 5 * max((len(names.get(f"sensor.{k}", "")) for k in range(len(layers["sensor"][0]))), default=0)
+    right = 20 + 5 * max((len(names.get(f"motor.{k}", "")) for k in range(len(layers["motor"][0]))), default=0)
+    width = max(width, left + right + 120)
+    columns = {"sensor": left, "hidden": (left + width - right) // 2, "motor": width - right}
     where = {}
     for layer, (labels, _) in layers.items():
         top = (height - row * len(labels)) / 2 + row / 2
@@ -64,7 +81,7 @@ def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, cl
                          f'stroke-width="{2.5 if name in clamp else 1}"><title>{html.escape(name)}: {value:.3f}</title></circle>')
             if name in clamp and clamp[name] == 0.0:  # lesioned
                 parts.append(f'<line x1="{x - 8}" y1="{y - 8}" x2="{x + 8}" y2="{y + 8}" stroke="#000" stroke-width="2"/>')
-            text = html.escape((label.split(":")[-1] if layer != "hidden" else label)[-14:])
+            text = html.escape(names.get(name, name))
             anchor, dx = ("end", -10) if layer == "sensor" else ("start", 10)
             parts.append(f'<text x="{x + dx}" y="{y + 3}" text-anchor="{anchor}">{text}</text>')
     parts.append("</svg>")
