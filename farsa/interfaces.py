@@ -444,6 +444,10 @@ class Task(WorldPart, abc.ABC):
     def control_dt(self) -> float:
         return 1.0 / self.cfg.control_hz
 
+    def focus_sites(self) -> list[int]:
+        """After bind: the sites a viewer frames, the hand first, then what it works on; [] for none."""
+        return []
+
     def team(self) -> Team:
         return Team()
 

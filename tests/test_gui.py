@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pytest
 
+import farsa
 from farsa.rerun import rebuild
 from farsa.runread import RunRecord
 
@@ -256,3 +257,42 @@ def test_every_view_names_a_neuron_the_same_way(reach_run):
     assert names["hidden.1"] == "hidden.1"
     drawing = network_view.svg(experiment.network, np.zeros(3), np.zeros(4), np.zeros(6), {})
     assert all(f">{name}</text>" in drawing for name in names.values())  # whole, never cut
+
+
+@pytest.mark.parametrize("task", ["reach", "reach_grasp"])
+def test_the_camera_at_load_sees_the_hand_and_what_it_works_on(task):
+    """From the default view, nothing stands between the camera and the ball (or the target), and the
+    hand is in the picture; the old overview looked at the grasp from behind the robot's back."""
+    import mujoco
+
+    from farsa.gui.scene import VIEWS, framing
+
+    experiment = farsa.compile(farsa.compose(["+robot=icub", f"+task={task}"]))
+    model, data = experiment.model, mujoco.MjData(experiment.model)
+    start = []  # the first post-evaluation trial's start, as the workbench loads it
+    trials = {k: np.asarray(v)[:1] for k, v in experiment.task.post_evaluation_trials().items()}
+    experiment.evaluate(np.zeros((1, experiment.num_parameters)), trials,
+                        observer=lambda step, sim, *_: start.append((sim.qpos[0].copy(), sim.mocap_pos[0].copy())) if step < 0 else None)
+    data.qpos[:], data.mocap_pos[:] = start[0]
+    mujoco.mj_forward(model, data)
+    hand, prop = experiment.task.focus_sites()
+    ball = model.site_bodyid[prop]
+
+    def unblocked(position, point) -> bool:  # the first geom on the line of sight is the prop's own, or none
+        direction = point - position
+        geom = np.zeros(1, dtype=np.int32)
+        hit = mujoco.mj_ray(model, data, position, direction / np.linalg.norm(direction), None, 1, -1, geom)
+        return hit < 0 or model.geom_bodyid[geom[0]] == ball or hit > np.linalg.norm(direction) - 1e-3
+
+    def in_view(position, look_at, point, fov=np.radians(50)) -> bool:  # viser's default vertical field of view
+        forward, to_point = look_at - position, point - position
+        cosine = forward @ to_point / np.linalg.norm(forward) / np.linalg.norm(to_point)
+        return np.arccos(np.clip(cosine, -1, 1)) < fov / 2
+
+    for view in VIEWS[:3]:
+        position, look_at = framing(model, data, [hand, prop], view)
+        assert unblocked(position, data.site_xpos[prop]), view
+        assert in_view(position, look_at, data.site_xpos[prop]) and in_view(position, look_at, data.site_xpos[hand]), view
+    if task == "reach_grasp":
+        old, centre = framing(model, data, [])  # the overview the workbench opened with before
+        assert not unblocked(old, data.site_xpos[prop])

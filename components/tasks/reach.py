@@ -151,6 +151,7 @@ class Reach(Task):
     def bind(self, world) -> None:
         model = world.model
         self.hand_site = model.site(world.qualified(self.cfg.hand_site)).id
+        self.target_site = model.site("target").id
         # settling: the driven joints' angles, and the most a still joint moves in a step
         self.settle_qpos = np.array([model.joint(world.qualified(j)).qposadr[0] for j in world.driven_joints])
         self.settle_limit = np.radians(self.cfg.settle.speed) * world.control_dt
@@ -251,6 +252,9 @@ class Reach(Task):
         return jacobian_transpose_servo(experiment, self.hand_site, self.target_mocap)
 
     headline = "reached_percent"
+
+    def focus_sites(self) -> list[int]:
+        return [self.hand_site, self.target_site]
 
     def report(self, details: dict) -> dict:
         distance = details["distance"]

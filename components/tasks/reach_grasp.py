@@ -273,6 +273,9 @@ class ReachGrasp(Task):
 
     headline = "success_rate"
 
+    def focus_sites(self) -> list[int]:
+        return [self.hand_site, self.ball_site]
+
     def report(self, details: dict) -> dict:
         """The paper's success rate, with the long hold's and the lift's beside it, and by area:
         each rate, where the palm ended (its spread across areas: one place for all is area-blind)

@@ -18,7 +18,7 @@ from ..rerun import generation_trials, rebuild, select_and_post_evaluate, write_
 from ..runread import RunRecord, log_parts
 from . import network_view
 from .live import LiveTrial
-from .scene import Scene
+from .scene import VIEWS, Scene
 
 RESULT = "the run's result (as action=test selects it)"
 MODES = ("free", "lesion", "drive")
@@ -36,7 +36,7 @@ class Workbench:
         self.live: LiveTrial | None = None
         self.last_drawn = 0.0
         self.trace: list[np.ndarray] = []
-        self.scene = Scene(server, self.experiment.model)
+        self.scene = Scene(server, self.experiment.model, qpos=self.experiment.qpos0, focus=self.experiment.task.focus_sites())
         self._build_gui()
         self.load()
         threading.Thread(target=self._follow_the_run, daemon=True).start()
@@ -78,6 +78,8 @@ class Workbench:
                                               initial_value="post-evaluation trials")
             self.trial = gui.add_number("trial", initial_value=0, min=0, step=1)
             gui.add_button("load").on_click(lambda _: self.load())
+            self.camera = gui.add_dropdown("camera", VIEWS, initial_value=VIEWS[0])
+            self.camera.on_update(lambda _: self.scene.set_view(self.camera.value))
         with gui.add_folder("Simulation"):
             buttons = gui.add_button_group("control", ("play", "pause", "step", "next trial", "restart"))
             buttons.on_click(lambda event: self._control(event.target.value))
@@ -115,6 +117,7 @@ class Workbench:
         trial = int(self.trial.value) % count
         self.trial.value = trial
         self.trace = []
+        self.scene.frame_next_state()  # the camera frames this trial's ball or target
         self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum, on_frame=self._show)
         self.live.speed = self.speed.value
         self.trials_count = count

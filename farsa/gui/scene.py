@@ -38,19 +38,49 @@ def _mesh(model: mujoco.MjModel, g: int):
     return mesh
 
 
+VIEWS = ("the task, from the front", "the task, from the side", "from above", "following the hand", "the whole world")
+
+
+def framing(model: mujoco.MjModel, data: mujoco.MjData, focus: list[int], view: str = VIEWS[0]) -> tuple[np.ndarray, np.ndarray]:
+    """(camera position, look-at point) for a view. The task's views look at its focus sites (the hand and
+    the ball or target) from the side of them away from the robot ("the front": facing it), or across,
+    or from above; with no focus, or "the whole world", the old overview of every body."""
+    centre = data.xpos[1:].mean(axis=0)
+    if not focus or view == "the whole world":
+        reach = float(np.linalg.norm(data.xpos[1:] - centre, axis=1).max()) + 0.3
+        return centre + np.array([2.0, -2.0, 1.3]) * reach, centre
+    points = data.site_xpos[focus]
+    target = points.mean(axis=0)
+    robot = data.xpos[model.body_rootid[model.site_bodyid[focus[0]]]]  # the top body of the hand's robot
+    ahead = target - robot
+    ahead[2] = 0.0
+    ahead = ahead / np.linalg.norm(ahead) if np.linalg.norm(ahead) > 1e-6 else np.array([1.0, 0.0, 0.0])
+    distance = max(0.7, 3.0 * float(np.ptp(points, axis=0).max()))
+    across = np.array([-ahead[1], ahead[0], 0.0])
+    offsets = {"the task, from the front": ahead + np.array([0.0, 0.0, 0.6]), "the task, from the side": across + np.array([0.0, 0.0, 0.4]),
+               "from above": 0.15 * ahead + np.array([0.0, 0.0, 1.0]), "following the hand": ahead + np.array([0.0, 0.0, 0.6])}
+    offset = offsets[view]
+    look = data.site_xpos[focus[0]] if view == "following the hand" else target
+    return look + distance * offset / np.linalg.norm(offset), look
+
+
 class Scene:
-    def __init__(self, server, model: mujoco.MjModel, root: str = "/world"):
+    def __init__(self, server, model: mujoco.MjModel, root: str = "/world", qpos: np.ndarray | None = None,
+                 focus: list[int] | None = None):
         self.model, self.data, self.root = model, mujoco.MjData(model), root
+        self.server, self.focus, self.view, self.reframe = server, list(focus or []), VIEWS[0], False
         scene = server.scene
         scene.set_up_direction("+z")
+        if qpos is not None:
+            self.data.qpos[:] = qpos
         mujoco.mj_forward(model, self.data)
         centre = self.data.xpos[1:].mean(axis=0)
         reach = float(np.linalg.norm(self.data.xpos[1:] - centre, axis=1).max()) + 0.3
         floor = self._floor_height()
         scene.add_grid(f"{root}/floor", width=6 * reach, height=6 * reach, cell_size=0.1, section_size=0.5,
                        plane_color=(235, 235, 228), plane_opacity=1.0, shadow_opacity=0.3, position=(centre[0], centre[1], floor))
-        server.initial_camera.position = tuple(centre + np.array([2.0, -2.0, 1.3]) * reach)
-        server.initial_camera.look_at = tuple(centre)
+        position, look_at = framing(model, self.data, self.focus)
+        server.initial_camera.position, server.initial_camera.look_at = tuple(position), tuple(look_at)
         scene.add_light_directional(f"{root}/sun", intensity=2.0, cast_shadow=True, position=(1.5, -1.0, 3.0),
                                     wxyz=_looking_down())
         scene.add_light_ambient(f"{root}/sky", intensity=0.6)
@@ -73,8 +103,23 @@ class Scene:
                 marker.visual.face_colors = np.tile((*TARGET_COLOUR, 255), (len(marker.faces), 1))
                 scene.add_mesh_trimesh(f"{root}/b{model.site_bodyid[s]}/site{s}", marker, position=tuple(model.site_pos[s]))
 
+    def set_view(self, view: str) -> None:
+        """Move every open page's camera to a view (VIEWS); "following the hand" keeps it on the hand."""
+        self.view = view
+        self._aim()
+
+    def frame_next_state(self) -> None:
+        """Aim the camera at the next state drawn: a trial's start, where its ball or target is."""
+        self.reframe = True
+
+    def _aim(self) -> None:
+        position, look_at = framing(self.model, self.data, self.focus, self.view)
+        self.server.initial_camera.position, self.server.initial_camera.look_at = tuple(position), tuple(look_at)
+        for client in self.server.get_clients().values():
+            with client.atomic():
+                client.camera.position, client.camera.look_at = tuple(position), tuple(look_at)
+
     def _floor_height(self) -> float:
-        mujoco.mj_forward(self.model, self.data)
         planes = np.flatnonzero(self.model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
         if len(planes):
             return float(self.data.geom_xpos[planes[0], 2])
@@ -88,6 +133,9 @@ class Scene:
         for body, frame in self.frames.items():
             frame.position = tuple(self.data.xpos[body])
             frame.wxyz = tuple(self.data.xquat[body])
+        if self.reframe or (self.view == "following the hand" and self.focus):
+            self.reframe = False
+            self._aim()
 
 
 def _looking_down() -> tuple:
