@@ -279,6 +279,11 @@ class Simulation(abc.ABC):
     def field(self, name: str) -> np.ndarray:
         """A live (nsim, ...) MjData field beyond the standard ones (sensordata, ...)."""
 
+    def contacts(self, sim: int) -> list[tuple[int, int, np.ndarray, np.ndarray, float]]:
+        """Simulation sim's contacts now, (geom, geom, position, normal, normal force in N) each: what a
+        viewer draws. An engine without contact physics has none."""
+        return []
+
     def run_trials(self, steps: int, sensor: Kernel, network: Kernel, actuator: Kernel, task: Kernel,
                    inputs: np.ndarray, outputs: np.ndarray) -> int | None:
         """Run up to `steps` control steps of every simulation in one compiled loop, each

@@ -198,6 +198,12 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
         assert "<svg" in bench.drawing.content and "motors:" in bench.status.content
         if kind == "reach_grasp":
             assert set("DTOCQG") <= set(frame.terms) and frame.terms["D"] == 0.0  # D counts from the trial's end
+            # the ball rests on the table: that contact carries the ball's weight, and the page lists and draws it
+            model = bench.experiment.model
+            on_table = sum(force for a, b, _, _, force in frame.contacts if {a, b} == {"ball", "table"})
+            weight = model.body("ball").mass[0] * -model.opt.gravity[2]
+            assert on_table == pytest.approx(weight, rel=0.1), (frame.contacts, weight)
+            assert "touching: ball - table" in bench.status.content
             assert "action=test" in bench.changes.content and "test.genome" not in bench.changes.content  # the run's result
             bench.pick.value = bench.pick.options[-1]  # a champion: post-evaluated as it is, no selection
             bench.load()  # the suggested command tests the individual on screen

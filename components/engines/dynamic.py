@@ -102,6 +102,19 @@ class DynamicSimulation(Simulation):
         self.failed = np.zeros(nsim, dtype=bool)
         self._fields = {name: self.batch.bind(name) for name in fields}
 
+    def contacts(self, sim: int) -> list[tuple[int, int, np.ndarray, np.ndarray, float]]:
+        """A copy of simulation sim, forward at its state and controls: the contacts and the forces the
+        next step starts from (the batch itself is left as it is)."""
+        self._scratch = self.batch.get_data(sim, getattr(self, "_scratch", None))
+        mujoco.mj_forward(self.model, self._scratch)
+        force = np.zeros(6)
+        found = []
+        for i in range(self._scratch.ncon):
+            contact = self._scratch.contact[i]
+            mujoco.mj_contactForce(self.model, self._scratch, i, force)
+            found.append((int(contact.geom1), int(contact.geom2), contact.pos.copy(), contact.frame[:3].copy(), float(force[0])))
+        return found
+
     def field(self, name: str) -> np.ndarray:
         """A live (nsim, ...) MjData field, bound on first use (sensordata, cam_xmat, ...)."""
         if name not in self._fields:

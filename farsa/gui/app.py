@@ -174,11 +174,13 @@ class Workbench:
             return  # the page redraws at most 20 times a second
         self.last_drawn = now
         self.scene.update(frame.qpos, frame.mocap_pos)
+        self.scene.show_contacts(frame.contacts)
         fitness = "n/a" if frame.fitness is None else f"{frame.fitness:.4g}"
         terms = ", ".join(f"{k} {v:.3g}" for k, v in frame.terms.items())
         state = "finished" if self.live.finished else "playing" if self.live.playing else "paused"
         self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
                                f"trial {int(self.trial.value)}  \nfitness so far: **{fitness}**  \n{terms}  \n"
+                               f"touching: {touching(frame.contacts)}  \n"
                                f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
         self.drawing.content = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
         self._draw_monitor()
@@ -319,6 +321,15 @@ def config_table(cfg) -> str:
 
 
 CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; overflow-wrap: anywhere"
+
+
+def touching(contacts: list) -> str:
+    """What touches what, each pair once with its summed normal force: 'ball-table 0.41 N, ...'."""
+    pairs = {}
+    for first, second, _, _, force in contacts:
+        key = " - ".join(sorted((first, second)))
+        pairs[key] = pairs.get(key, 0.0) + force
+    return ", ".join(f"{pair} {force:.2f} N" for pair, force in sorted(pairs.items())) or "nothing"
 
 
 def _colour(k: int) -> str:

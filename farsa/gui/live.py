@@ -33,6 +33,7 @@ class Frame:
     motors: np.ndarray
     fitness: float | None  # the trial's fitness if it ended now (Task.score), where the task can say
     terms: dict  # the task's details at this step (for the grasp: D, T, O, C, Q, G)
+    contacts: list = dataclasses.field(default_factory=list)  # (body, body, position, normal, normal force N) now
 
 
 class LiveTrial:
@@ -108,7 +109,7 @@ class LiveTrial:
         frame = Frame(step=step, qpos=sim.qpos[0].copy(), mocap_pos=np.array(sim.mocap_pos[0]), sensors=inputs[0].copy(),
                       hidden=np.array(network.hidden_state(0), dtype=float),
                       motors=np.zeros(network.n_out) if outputs is None else np.array(outputs[0], dtype=float),
-                      fitness=fitness, terms=terms)
+                      fitness=fitness, terms=terms, contacts=self._contacts(sim))
         self.frames.append(frame)
         self.on_frame(frame)
         started = time.monotonic()
@@ -121,6 +122,15 @@ class LiveTrial:
                 self._steps_allowed -= 1
         if self._playing:  # at the chosen speed: one control step of simulated time per real dt / speed
             time.sleep(max(0.0, self.experiment.control_dt / max(self.speed, 1e-3) - (time.monotonic() - started)))
+
+    def _contacts(self, sim) -> list[tuple[str, str, np.ndarray, np.ndarray, float]]:
+        """What touches what in simulation 0, by body name (the robot's prefix dropped), with the normal force."""
+        model = self.experiment.model
+
+        def body(geom: int) -> str:
+            return model.body(model.geom_bodyid[geom]).name.split("/")[-1]
+
+        return [(body(g1), body(g2), position, normal, force) for g1, g2, position, normal, force in sim.contacts(0)]
 
     def _score(self, sim) -> tuple[float | None, dict]:
         """The trial's fitness and details if it ended at this step; None where the task cannot say yet."""

@@ -8,6 +8,7 @@ import numpy as np
 
 # colours that read on the viewer's light background: props stand out from the robot's grey
 TARGET_COLOUR = (230, 40, 40)
+CONTACT_COLOUR = (230, 0, 160)
 
 
 def _mesh(model: mujoco.MjModel, g: int):
@@ -107,6 +108,16 @@ class Scene:
         """Move every open page's camera to a view (VIEWS); "following the hand" keeps it on the hand."""
         self.view = view
         self._aim()
+
+    def show_contacts(self, contacts: list) -> None:
+        """Each contact as a dot, and its normal force as a line along the normal (2 cm a newton, at most 15 cm)."""
+        points = np.array([c[2] for c in contacts]).reshape(-1, 3)
+        tips = np.array([c[2] + c[3] * min(0.02 * c[4], 0.15) for c in contacts]).reshape(-1, 3)
+        scene = self.server.scene
+        scene.add_point_cloud(f"{self.root}/contacts", points, colors=CONTACT_COLOUR, point_size=0.012, point_shape="circle",
+                              visible=bool(len(points)))
+        scene.add_line_segments(f"{self.root}/contact_forces", np.stack([points, tips], axis=1).reshape(-1, 2, 3),
+                                colors=CONTACT_COLOUR, thickness=0.004, visible=bool(len(points)))
 
     def frame_next_state(self) -> None:
         """Aim the camera at the next state drawn: a trial's start, where its ball or target is."""
