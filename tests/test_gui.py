@@ -204,6 +204,17 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
             weight = model.body("ball").mass[0] * -model.opt.gravity[2]
             assert on_table == pytest.approx(weight, rel=0.1), (frame.contacts, weight)
             assert "touching: ball - table" in bench.status.content
+            # the timeline: run to the end, look back at a step run before, and the events of the trial
+            bench.live.step(bench.experiment.task.trial_steps + 5)
+            last = bench.live.wait_for_step(bench.experiment.task.trial_steps - 1)
+            bench.live.join()
+            bench._look_back(3)
+            assert "step 3 of" in bench.status.content and "(looking back)" in bench.status.content
+            np.testing.assert_array_equal(bench.scene.data.qpos, bench.live.frames[3].qpos)  # frames[0]: before step 1
+            bench._control("step back")
+            assert "step 2 of" in bench.status.content
+            assert any("the task moves a prop" in event for event in bench.events), bench.events  # the table goes
+            assert "events:" in bench.events_text.content and last.step == bench.experiment.task.trial_steps - 1
             assert "action=test" in bench.changes.content and "test.genome" not in bench.changes.content  # the run's result
             bench.pick.value = bench.pick.options[-1]  # a champion: post-evaluated as it is, no selection
             bench.load()  # the suggested command tests the individual on screen

@@ -34,7 +34,10 @@ class Workbench:
         self.server, self.network = server, self.experiment.network
         self.clamp: dict[str, float] = {}
         self.live: LiveTrial | None = None
-        self.last_drawn = 0.0
+        self.last_drawn, self.loads, self.shown_step = 0.0, 0, 0
+        self.events: list[str] = []
+        model = self.experiment.model  # the robot's bodies carry its prefix ("icub/r_thumb_3"); props do not
+        self.robot_bodies = {model.body(b).name.split("/")[-1] for b in range(model.nbody) if "/" in model.body(b).name}
         self.trace: list[np.ndarray] = []
         self.scene = Scene(server, self.experiment.model, qpos=self.experiment.qpos0, focus=self.experiment.task.focus_sites())
         self._build_gui()
@@ -81,11 +84,16 @@ class Workbench:
             self.camera = gui.add_dropdown("camera", VIEWS, initial_value=VIEWS[0])
             self.camera.on_update(lambda _: self.scene.set_view(self.camera.value))
         with gui.add_folder("Simulation"):
-            buttons = gui.add_button_group("control", ("play", "pause", "step", "next trial", "restart"))
+            buttons = gui.add_button_group("control", ("play", "pause", "step back", "step", "next trial", "restart"))
             buttons.on_click(lambda event: self._control(event.target.value))
+            # the steps run so far, to look back at without simulating again; "step" and "play" go on from the last
+            self.timeline = gui.add_slider("timeline (step)", min=0, max=max(1, self.experiment.task.trial_steps), step=1,
+                                           initial_value=0)
+            self.timeline.on_update(lambda _: self._look_back(int(self.timeline.value)))
             self.speed = gui.add_slider("speed (x real time)", min=0.1, max=10.0, step=0.1, initial_value=1.0)
             self.speed.on_update(lambda _: setattr(self.live, "speed", self.speed.value) if self.live else None)
             self.status = gui.add_markdown("loading...")
+            self.events_text = gui.add_markdown("")
         with gui.add_folder("Network"):
             self.drawing = gui.add_html("")
             self.changes = gui.add_markdown("no lesions or clamps")
@@ -109,18 +117,20 @@ class Workbench:
     # -- controls --------------------------------------------------------------------------
     def load(self) -> None:
         """(Re)start the chosen individual on the chosen trial, paused before its first step."""
+        self.loads += 1  # frames of the trial being closed, or of any before, are no longer shown
         if self.live is not None:
             self.live.close()
+        self.live = None
         genome, generation = self.chosen()
         trials, curriculum = self._trials_of(generation, self.trial_set.value)
         count = len(next(iter(trials.values())))
         trial = int(self.trial.value) % count
         self.trial.value = trial
-        self.trace = []
+        self.trace, self.events, self.trials_count = [], [], count
         self.scene.frame_next_state()  # the camera frames this trial's ball or target
-        self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum, on_frame=self._show)
+        self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum,
+                              on_frame=lambda frame, load=self.loads: self._show(frame, load))
         self.live.speed = self.speed.value
-        self.trials_count = count
         self.changes.content = self.describe_changes()  # the command line names the individual loaded
 
     def _control(self, action: str) -> None:
@@ -131,6 +141,8 @@ class Workbench:
             live.pause()
         elif action == "step":
             live.step()
+        elif action == "step back":
+            self._look_back(max(0, self.shown_step - 1))
         elif action == "next trial":
             self.trial.value = (int(self.trial.value) + 1) % self.trials_count
             self.load()
@@ -167,23 +179,43 @@ class Workbench:
         return []  # the run's result: action=test selects it as the run did
 
     # -- what the page shows -----------------------------------------------------------------
-    def _show(self, frame) -> None:
+    def _show(self, frame, load: int) -> None:
+        """A new step of the live trial (from its worker thread)."""
+        if load != self.loads:
+            return  # a closed trial's last words
+        previous = self.live.frames[-2] if self.live is not None and len(self.live.frames) > 1 else None
+        self.events += trial_events(previous, frame, self.robot_bodies)
         self.trace.append(np.concatenate([frame.sensors, frame.hidden, frame.motors]))
+        live = self.live  # None while the trial is being made: it starts paused
+        finished, playing = (live.finished, live.playing) if live is not None else (False, False)
         now = time.monotonic()
-        if now - self.last_drawn < 0.05 and not self.live.finished and self.live.playing:
+        if now - self.last_drawn < 0.05 and not finished and playing:
             return  # the page redraws at most 20 times a second
         self.last_drawn = now
+        self._display(frame, "finished" if finished else "playing" if playing else "paused")
+        self._draw_monitor()
+
+    def _look_back(self, step: int) -> None:
+        """Show a step already run (timeline, step back): the scene, terms and network as they were."""
+        frames = self.live.frames if self.live is not None else []
+        shown = next((f for f in frames if f.step + 1 == step), None)
+        if shown is not None and step != self.shown_step:
+            self._display(shown, "looking back" if shown is not frames[-1] else "paused")
+
+    def _display(self, frame, state: str) -> None:
+        self.shown_step = frame.step + 1
+        if int(self.timeline.value) != self.shown_step:
+            self.timeline.value = self.shown_step
         self.scene.update(frame.qpos, frame.mocap_pos)
         self.scene.show_contacts(frame.contacts)
         fitness = "n/a" if frame.fitness is None else f"{frame.fitness:.4g}"
         terms = ", ".join(f"{k} {v:.3g}" for k, v in frame.terms.items())
-        state = "finished" if self.live.finished else "playing" if self.live.playing else "paused"
         self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
-                               f"trial {int(self.trial.value)}  \nfitness so far: **{fitness}**  \n{terms}  \n"
-                               f"touching: {touching(frame.contacts)}  \n"
+                               f"trial {int(self.trial.value)} of 0..{self.trials_count - 1}  \nfitness so far: **{fitness}**  \n"
+                               f"{terms}  \ntouching: {touching(frame.contacts)}  \n"
                                f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
+        self.events_text.content = "events: " + ("; ".join(self.events) if self.events else "none yet")
         self.drawing.content = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
-        self._draw_monitor()
 
     def _draw_monitor(self) -> None:
         """Small multiples: the sensors', the hidden neurons' and the motors' outputs over the trial, one
@@ -321,6 +353,26 @@ def config_table(cfg) -> str:
 
 
 CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; overflow-wrap: anywhere"
+
+
+def trial_events(previous, frame, robot: set[str]) -> list[str]:
+    """What happened at this step, against the one before: the robot's first touch of each body, a prop the
+    task moved (the grasp's table taken away), a term that switched on (the ball lost, the trial a success)."""
+    if previous is None:
+        return []
+    found, step = [], frame.step + 1
+
+    def robot_touches(f) -> set[str]:
+        return {other for a, b, *_ in f.contacts for mine, other in ((a, b), (b, a)) if mine in robot and other not in robot}
+
+    for body in sorted(robot_touches(frame) - robot_touches(previous)):
+        found.append(f"step {step}: the hand touches the {body}")
+    if previous.mocap_pos.shape == frame.mocap_pos.shape and np.abs(frame.mocap_pos - previous.mocap_pos).max(initial=0) > 0.05:
+        found.append(f"step {step}: the task moves a prop (the table goes, or a new target)")
+    for term in ("lost", "success", "lifted"):
+        if frame.terms.get(term, 0.0) > 0.5 >= previous.terms.get(term, 0.0):
+            found.append(f"step {step}: {term}")
+    return found
 
 
 def touching(contacts: list) -> str:

@@ -77,6 +77,10 @@ class LiveTrial:
             self._gate.notify_all()
         self._thread.join(timeout=10)
 
+    def join(self, timeout: float = 60.0) -> None:
+        """Block until the trial has ended and shown its last frame."""
+        self._thread.join(timeout=timeout)
+
     def wait_for_step(self, step: int, timeout: float = 60.0) -> Frame:
         """Block until the trial has shown `step` (or ended); the frame of that step or the last."""
         deadline = time.monotonic() + timeout
@@ -106,7 +110,7 @@ class LiveTrial:
     def _observe(self, step, sim, inputs, outputs) -> None:
         network = self.experiment.network
         fitness, terms = self._score(sim)
-        frame = Frame(step=step, qpos=sim.qpos[0].copy(), mocap_pos=np.array(sim.mocap_pos[0]), sensors=inputs[0].copy(),
+        frame = Frame(step=step, qpos=sim.qpos[0].copy(), mocap_pos=np.array(sim.mocap_pos[0]), sensors=inputs[0].copy() if step >= 0 else np.zeros(inputs.shape[1]),  # nothing read yet
                       hidden=np.array(network.hidden_state(0), dtype=float),
                       motors=np.zeros(network.n_out) if outputs is None else np.array(outputs[0], dtype=float),
                       fitness=fitness, terms=terms, contacts=self._contacts(sim))
