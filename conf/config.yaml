@@ -15,7 +15,7 @@ test:
   engine: null  # action=test: another engine to post-evaluate on (kinematic | dynamic)
   lesion: []    # action=test: neurons silenced (output 0), e.g. [hidden.2, motor.0]
   clamp: null   # action=test: neurons fixed at a value, e.g. {motor.3: 0.5}
-  genome: null  # action=test: one individual, no selection: generation:K (its champion) or candidate:K (final population); null: the run's result
+  genome: null  # action=test: one individual, no selection: generation:K (its champion), candidate:K (final population) or result (as logged); null: select again
 selection:      # the genome post-evaluated at the end of a run and by action=test: the best of these on one fixed set of trials
   parents: true   # the final population's (a GA's parents)
   champions: 20   # and up to 20 distinct per-generation champions (the best logged fitness per trial)

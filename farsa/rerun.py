@@ -88,11 +88,17 @@ def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, ex
 
 
 def fixed_genome(spec: str, record: RunRecord, experiment, state: dict) -> tuple[str, np.ndarray]:
-    """test.genome: (its source, the genome) for generation:K or candidate:K."""
+    """test.genome: (its source, the genome) for generation:K, candidate:K or result."""
+    if str(spec) == "result":
+        logged = record.post_evaluation
+        if not logged or "genome" not in logged:
+            raise FarsaError(f"test.genome=result: {record.path} has no post-evaluated genome yet; use generation:K")
+        return "the run's post-evaluated result", np.asarray(logged["genome"], dtype=float)
     kind, _, index = str(spec).partition(":")
     if kind not in ("generation", "candidate") or not index.strip().isdigit():
-        raise FarsaError(f"test.genome={spec}: give generation:K (that generation's champion) or candidate:K "
-                         f"(the final population's K-th candidate), K a whole number; or null for the run's result")
+        raise FarsaError(f"test.genome={spec}: give generation:K (that generation's champion), candidate:K "
+                         f"(the final population's K-th candidate, K a whole number) or result (the genome the run's "
+                         f"post-evaluation logged); or null to select as the run did")
     k = int(index)
     if kind == "generation":
         return f"generation {k} champion", record.best_genome(k)

@@ -31,8 +31,9 @@ class TestConfig:
     engine: Optional[str] = None  # post-evaluate on this engine instead of the run's own
     lesion: List[str] = dataclasses.field(default_factory=list)  # neurons silenced (output 0): hidden.2, motor.0
     clamp: Any = None  # neurons fixed at a value, {motor.3: 0.5} (Any: OmegaConf cannot merge into a None dict)
-    # one individual, tested as it is (no selection): generation:K (that generation's champion) or
-    # candidate:K (the final population's K-th candidate, the workbench's "final candidate K"); null: the run's result
+    # one individual, tested as it is (no selection): generation:K (that generation's champion),
+    # candidate:K (the final population's K-th candidate, the workbench's "final candidate K") or result
+    # (the genome the run's post-evaluation logged); null: selected again as at the run's end
     genome: Optional[str] = None
 
 

@@ -145,19 +145,23 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.wait_for_function("() => document.body.innerText.includes('motors: 0.250')", timeout=30000)
             assert _motors(page)[0] == 0.25
             _choose(page, "motor.0 torso_yaw", "free")
-            # lesion hidden.0 through the page and post-evaluate: the CLI's lesion gives the same figure
+            # lesion hidden.0 through the page and post-evaluate the genome on screen, intact and lesioned side by
+            # side: the intact figure is the run's own, the CLI's lesion of the same genome gives the other
             _choose(page, "hidden.0", "lesion")
-            page.get_by_text("test.lesion=[hidden.0]").first.wait_for(timeout=30000)
+            page.get_by_text("test.genome=result test.lesion=[hidden.0]").first.wait_for(timeout=30000)
             page.get_by_role("button", name="post-evaluate with these lesions and clamps").click()
             page.wait_for_function("() => document.body.innerText.includes('logged in')", timeout=300000)
-            shown = float(re.search(r"reached_percent ([0-9.]+)", page.get_by_text("logged in").first.inner_text()).group(1))
+            text = page.get_by_text("logged in").first.inner_text()
+            intact = float(re.search(r"intact: reached_percent ([0-9.]+)", text).group(1))
+            shown = float(re.search(r"with lesioned: hidden\.0: reached_percent ([0-9.]+)", text).group(1))
+            assert intact == pytest.approx(RunRecord(reach_run).post_evaluation["reached_percent"], abs=1e-3)
             page.screenshot(path=str(tmp_path / "workbench.png"))
             browser.close()
     finally:
         server.terminate()
         server.wait(timeout=60)
     cli = subprocess.run([sys.executable, "-m", "farsa", *RUN[:2], "action=test", f"test.run={reach_run}", "test.lesion=[hidden.0]",
-                          f"hydra.run.dir={tmp_path / 'test'}"], capture_output=True, text=True, timeout=600)
+                          "test.genome=result", f"hydra.run.dir={tmp_path / 'test'}"], capture_output=True, text=True, timeout=600)
     assert cli.returncode == 0, cli.stderr[-2000:]
     figure = float(re.search(r"reached_percent ([0-9.]+)", cli.stdout).group(1))
     assert shown == pytest.approx(figure, abs=1e-3)
@@ -223,6 +227,7 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
             shown = bench.evaluated.content
             assert "**success_rate" in shown and "held_long_rate" in shown and "lifted_rate" in shown
             assert "| area | trials | success % | held_long % |" in shown  # the by-area table
+            assert "intact: **success_rate" in shown
         bench.live.close()
     finally:
         server.stop()

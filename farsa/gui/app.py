@@ -14,7 +14,7 @@ import numpy as np
 from .. import checkpoint
 from ..errors import FarsaError
 from ..evolution import tables
-from ..rerun import generation_trials, rebuild, select_and_post_evaluate, write_test_log
+from ..rerun import generation_trials, rebuild, write_test_log
 from ..runread import RunRecord, log_parts
 from . import network_view
 from .live import LiveTrial
@@ -176,7 +176,7 @@ class Workbench:
             return [f"test.genome=candidate:{label.split()[2]}"]
         if label.startswith("generation "):
             return [f"test.genome=generation:{label.split()[1]}"]
-        return []  # the run's result: action=test selects it as the run did
+        return ["test.genome=result"] if self.clamp else []  # unclamped, action=test selects the same genome again
 
     # -- what the page shows -----------------------------------------------------------------
     def _show(self, frame, load: int) -> None:
@@ -294,25 +294,29 @@ class Workbench:
                 self.pick.options = tuple(self.individuals())
 
     def _post_evaluate(self) -> None:
-        """Post-evaluate the chosen individual with the current lesions and clamps, logged as action=test logs,
-        under <run>/workbench/<time>/."""
-        self.evaluated.content = "post-evaluating..."
-        genome, generation = self.individuals()[self.pick.value]
+        """Post-evaluate the individual on screen as it is (the run's result: the genome its post-evaluation
+        logged, never selected again), intact and with the current lesions and clamps side by side; the
+        lesioned one logged as action=test logs it, under <run>/workbench/<time>/."""
+        genome, _ = self.chosen()
         clamp = dict(self.clamp)
-        if genome is None:
-            report, picked, experiment = select_and_post_evaluate(self.record.config, self.record, clamp=clamp)
-        else:
-            experiment = rebuild(self.record, clamp=clamp)
-            report, picked = experiment.post_evaluate(genome) | {"genome": [float(x) for x in genome]}, None
+        runs = [("intact", {})] + ([("with " + self.describe_changes().split("  ")[0], clamp)] if clamp else [])
+        reports = []
+        for k, (name, fix) in enumerate(runs):
+            self.evaluated.content = f"post-evaluating {name} ({k + 1} of {len(runs)})..."
+            experiment = rebuild(self.record, clamp=fix)
+            reports.append((name, experiment.post_evaluate(genome) | {"genome": [float(x) for x in genome]}, experiment))
+        _, report, experiment = reports[-1]
         out = self.run_dir / "workbench" / datetime.datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
         out.mkdir(parents=True, exist_ok=True)
         changes = [f"test.run={self.run_dir}", f"individual={self.pick.value}"] + ([f"clamp={clamp}"] if clamp else [])
-        write_test_log(out, experiment, changes, self.record, report, picked, clamp)
+        write_test_log(out, experiment, changes, self.record, report, None, clamp)
         headline = self.experiment.task.headline
-        beside = "".join(f", {k} {v:.4g}" for k, v in report.items()
-                         if k.endswith("_rate") and k != headline and isinstance(v, float))  # the stricter measures
-        self.evaluated.content = (f"**{headline} {report[headline]:.4g}**{beside}, fitness {report['fitness']:.4g} "
-                                  f"({self.describe_changes().split('  ')[0]}); logged in `{out}`\n\n"
+        lines = []
+        for name, each, _ in reports:
+            beside = "".join(f", {k} {v:.4g}" for k, v in each.items()
+                             if k.endswith("_rate") and k != headline and isinstance(v, float))  # the stricter measures
+            lines.append(f"{name}: **{headline} {each[headline]:.4g}**{beside}, fitness {each['fitness']:.4g}")
+        self.evaluated.content = ("  \n".join(lines) + f"  \n({self.pick.value}; logged in `{out}`)\n\n"
                                   + tables(report, markdown=True))
 
 
