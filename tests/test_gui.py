@@ -318,3 +318,14 @@ def test_the_camera_at_load_sees_the_hand_and_what_it_works_on(task):
     if task == "reach_grasp":
         old, centre = framing(model, data, [])  # the overview the workbench opened with before
         assert not unblocked(old, data.site_xpos[prop])
+
+
+def test_the_robots_sides_and_hands_read_apart_and_props_keep_their_colours():
+    from farsa.gui.scene import part_colour
+
+    grey = np.array([0.5, 0.5, 0.5, 1.0])
+    left, right = part_colour("icub/l_shoulder_1", grey), part_colour("icub/r_shoulder_1", grey)
+    assert left[2] > left[0] and right[0] > right[2]  # blue on the left, orange on the right
+    assert np.all(part_colour("icub/r_thumb_2", grey)[:3] < right[:3])  # the hand darker than its arm
+    ball = np.array([0.1, 0.8, 0.1, 1.0])
+    np.testing.assert_array_equal(part_colour("ball", ball), ball)

@@ -204,6 +204,8 @@ class Workbench:
 
     def _display(self, frame, state: str) -> None:
         self.shown_step = frame.step + 1
+        if self.timeline.max != self.experiment.task.trial_steps:  # a post-evaluation trial holds longer
+            self.timeline.max = self.experiment.task.trial_steps
         if int(self.timeline.value) != self.shown_step:
             self.timeline.value = self.shown_step
         self.scene.update(frame.qpos, frame.mocap_pos)
@@ -215,7 +217,8 @@ class Workbench:
                                f"{terms}  \ntouching: {touching(frame.contacts)}  \n"
                                f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
         self.events_text.content = "events: " + ("; ".join(self.events) if self.events else "none yet")
-        self.drawing.content = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
+        drawing = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
+        self.drawing.content = f'<div style="overflow-x: auto">{drawing}</div>'  # whole names: wider than the panel
 
     def _draw_monitor(self) -> None:
         """Small multiples: the sensors', the hidden neurons' and the motors' outputs over the trial, one

@@ -9,6 +9,22 @@ import numpy as np
 # colours that read on the viewer's light background: props stand out from the robot's grey
 TARGET_COLOUR = (230, 40, 40)
 CONTACT_COLOUR = (230, 0, 160)
+HAND_SITE_COLOUR = (250, 200, 0)
+# the robot's parts by side, so left and right and the hands read at a glance; props keep their own colours
+SIDE_COLOURS = {"l_": (70, 120, 215), "r_": (225, 125, 45)}
+HAND_PARTS = ("hand", "palm", "thumb", "index", "middle", "ring", "little", "finger")
+
+
+def part_colour(body_name: str, rgba: np.ndarray) -> np.ndarray:
+    """A robot body's colour (RGBA in [0, 1]): blue on the left, orange on the right, darker for the hand;
+    the trunk and head light grey. Bodies of props (no robot prefix) keep the model's colour."""
+    if "/" not in body_name:
+        return rgba
+    part = body_name.split("/")[-1]
+    colour = next((np.array(c) / 255 for side, c in SIDE_COLOURS.items() if part.startswith(side)), np.array([0.78, 0.78, 0.76]))
+    if any(word in part for word in HAND_PARTS):
+        colour = colour * 0.65
+    return np.array([*colour, rgba[3]])
 
 
 def _mesh(model: mujoco.MjModel, g: int):
@@ -34,7 +50,7 @@ def _mesh(model: mujoco.MjModel, g: int):
         mesh = trimesh.Trimesh(model.mesh_vert[start:start + count].copy(), faces.copy(), process=False)
     else:
         return None
-    rgba = model.geom_rgba[g]
+    rgba = part_colour(model.body(model.geom_bodyid[g]).name, model.geom_rgba[g])
     mesh.visual.face_colors = np.tile((np.clip(rgba, 0, 1) * 255).astype(np.uint8), (len(mesh.faces), 1))
     return mesh
 
@@ -95,6 +111,13 @@ class Scene:
                 mesh = _mesh(model, g)
                 if mesh is not None:
                     scene.add_mesh_trimesh(f"{name}/g{g}", mesh, position=tuple(model.geom_pos[g]), wxyz=tuple(model.geom_quat[g]))
+        if self.focus:  # the hand's site (the palm), where the task measures the hand
+            import trimesh
+
+            marker = trimesh.creation.icosphere(subdivisions=2, radius=0.012)
+            marker.visual.face_colors = np.tile((*HAND_SITE_COLOUR, 255), (len(marker.faces), 1))
+            hand = self.focus[0]
+            scene.add_mesh_trimesh(f"{root}/b{model.site_bodyid[hand]}/hand_site", marker, position=tuple(model.site_pos[hand]))
         # sites that mark what matters (the reach target): drawn large and bright
         for s in range(model.nsite):
             if model.site(s).name.endswith("target") and model.site_bodyid[s] > 0:
