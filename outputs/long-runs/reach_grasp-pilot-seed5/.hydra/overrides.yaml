@@ -1,5 +1,5 @@
 - seed=5
 - engine.threads=1
-- algorithm.generations=100
+- algorithm.generations=150
 - resume=true
 - +experiment=icub_reach_grasp
