@@ -215,7 +215,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 150
+  generations: 200
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05

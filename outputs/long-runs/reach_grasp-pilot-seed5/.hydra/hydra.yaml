@@ -117,13 +117,13 @@ hydra:
     task:
     - seed=5
     - engine.threads=1
-    - algorithm.generations=150
+    - algorithm.generations=200
     - resume=true
     - +experiment=icub_reach_grasp
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=150,engine.threads=1,resume=true,seed=5
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=200,engine.threads=1,resume=true,seed=5
     id: ???
     num: ???
     config_name: config

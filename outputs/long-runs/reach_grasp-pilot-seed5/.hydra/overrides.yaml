@@ -1,5 +1,5 @@
 - seed=5
 - engine.threads=1
-- algorithm.generations=150
+- algorithm.generations=200
 - resume=true
 - +experiment=icub_reach_grasp
