@@ -100,12 +100,13 @@ class DynamicSimulation(Simulation):
         self.site_xpos = self.batch.bind("site_xpos")
         self.time = self.batch.bind("time")
         self.failed = np.zeros(nsim, dtype=bool)
+        self._scratch = None  # contacts(): one simulation copied out, made on first use
         self._fields = {name: self.batch.bind(name) for name in fields}
 
     def contacts(self, sim: int) -> list[tuple[int, int, np.ndarray, np.ndarray, float]]:
         """A copy of simulation sim, forward at its state and controls: the contacts and the forces the
         next step starts from (the batch itself is left as it is)."""
-        self._scratch = self.batch.get_data(sim, getattr(self, "_scratch", None))
+        self._scratch = self.batch.get_data(sim, self._scratch)
         mujoco.mj_forward(self.model, self._scratch)
         force = np.zeros(6)
         found = []
