@@ -127,7 +127,7 @@ class KinematicSimulation(ArraySimulation):
         self._forward(ids)
 
     def _site_paths(self, read: np.ndarray) -> tuple:
-        """(read, starts, bodies, start points): each read site's bodies up to the world (or a mocap
+        """(read, starts, bodies, start points, trig): each read site's bodies up to the world (or a mocap
         body, whose frame is its own), as _sites_one walks them, and the site in its body's folded frame."""
         model, turn = self.model, self._folded[-1]
         starts, bodies, points = [0], [], []
@@ -138,7 +138,9 @@ class KinematicSimulation(ArraySimulation):
                 bodies.append(body)
                 body = 0 if model.body_mocapid[body] >= 0 else model.body_parentid[body]
             starts.append(len(bodies))
-        return read, np.array(starts, dtype=np.int64), np.array(bodies, dtype=np.int64), np.array(points).reshape(-1, 3)
+        trig = np.full((self.nsim, model.nbody, 3), np.nan)  # each hinge's last (angle, cos, sin); NaN: none yet
+        return (read, np.array(starts, dtype=np.int64), np.array(bodies, dtype=np.int64), np.array(points).reshape(-1, 3),
+                trig)
 
     def run_trials(self, steps, sensor, network, actuator, task, inputs, outputs):
         if not self.fused or self.failed.any():
@@ -220,7 +222,7 @@ def _folded_chain(model: mujoco.MjModel, rot: np.ndarray) -> tuple:
 @numba.njit(cache=True)
 def _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded):  # pragma: no cover - compiled
     """The world positions of simulation b's read sites (paths: _site_paths), without the body frames."""
-    read, starts, bodies, points = paths
+    read, starts, bodies, points, trig = paths
     place, shift, anchor, hinge, mocap, _ = folded
     for k in range(read.shape[0]):
         w0, w1, w2 = points[k, 0], points[k, 1], points[k, 2]
@@ -234,7 +236,10 @@ def _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded):  # pragma: no cove
                 x0, x1, x2 = shift[i, 0], shift[i, 1], shift[i, 2]
             if hinge[i] >= 0:
                 w0, w1, w2 = w0 - anchor[i, 0], w1 - anchor[i, 1], w2 - anchor[i, 2]
-                co, si = np.cos(qpos[b, hinge[i]]), np.sin(qpos[b, hinge[i]])
+                angle = qpos[b, hinge[i]]
+                if angle != trig[b, i, 0]:  # a joint held still (at a limit, say) keeps its cosine and sine
+                    trig[b, i, 0], trig[b, i, 1], trig[b, i, 2] = angle, np.cos(angle), np.sin(angle)
+                co, si = trig[b, i, 1], trig[b, i, 2]
                 w0, w1 = co * w0 - si * w1, si * w0 + co * w1
             w0, w1, w2 = (x0 + place[i, 0, 0] * w0 + place[i, 0, 1] * w1 + place[i, 0, 2] * w2,
                           x1 + place[i, 1, 0] * w0 + place[i, 1, 1] * w1 + place[i, 1, 2] * w2,

@@ -235,7 +235,7 @@ class Layered(NeuronClamps, Network):
         w_in = self.w_in_hidden if h else np.zeros((P, self.n_in, 0))
         hidden = self.hidden.reshape(P * self.T, h)  # views: the state stays the network's own
         motor = self.motor.reshape(P * self.T, self.n_out)
-        return Kernel(_step_kernel(activate), (self.T, w_in, self.b_hidden.reshape(P, h), params, self.w_out,
+        return Kernel(_step_kernel(activate, self.n_in, h, self.n_out), (self.T, w_in, self.b_hidden.reshape(P, h), params, self.w_out,
                                                self.b_out.reshape(P, self.n_out), hidden, motor))
 
     def hidden_state(self, row: int) -> np.ndarray:
@@ -300,22 +300,23 @@ class Layered(NeuronClamps, Network):
 
 
 @functools.lru_cache(maxsize=None)
-def _step_kernel(activate):
-    """Layered.step for one row b, with this hidden neuron (one compiled function per neuron type)."""
+def _step_kernel(activate, inputs: int, hidden_size: int, outputs: int):
+    """Layered.step for one row b, with this hidden neuron and these layer sizes (one compiled
+    function each: constant sizes let the compiler unroll the sums, measured 1.1x the network)."""
 
     @numba.njit
     def step(b, x, out, args):  # pragma: no cover - compiled
         copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
-        p, h = b // copies, hidden.shape[1]
-        for j in range(h):
+        p = b // copies
+        for j in range(hidden_size):
             net = 0.0
-            for i in range(x.shape[1]):
+            for i in range(inputs):
                 net += x[b, i] * w_in[p, i, j]
             hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params, p, j)
-        layer = hidden if h else x  # what feeds the motors
-        for k in range(out.shape[1]):
+        layer, width = (hidden, hidden_size) if hidden_size else (x, inputs)  # what feeds the motors
+        for k in range(outputs):
             net = 0.0
-            for j in range(layer.shape[1]):
+            for j in range(width):
                 net += layer[b, j] * w_out[p, j, k]
             out[b, k] = logistic_one(net + b_out[p, k])
             motor[b, k] = out[b, k]
