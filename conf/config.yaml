@@ -19,6 +19,7 @@ test:
 selection:      # the genome post-evaluated at the end of a run and by action=test: the best of these on one fixed set of trials
   parents: true   # the final population's (a GA's parents)
   champions: 20   # and up to 20 distinct per-generation champions (the best logged fitness per trial)
+  rank_by: null   # the figure they are ranked by; null: the task's headline (the paper's rule); the grasp also offers held_long_rate, lifted_rate
 replay:         # full trials of the best individual, for Foxglove and videos: <run dir>/replays/
   on_improvement: true  # whenever the best fitness improves
   at_end: true          # and the last generation's best

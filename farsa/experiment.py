@@ -71,6 +71,11 @@ class Experiment:
             robot_base_pos=tuple(self.robot.cfg.base_pos), robot_constants=types.MappingProxyType(self.robot.constants()),
             providers=types.MappingProxyType(_providers([self.task, *self.devices])),
         )
+        rank_by = cfg.get("selection", {}).get("rank_by")
+        if rank_by is not None and rank_by not in self.task.ranking_figures:
+            offered = " | ".join(["null", *self.task.ranking_figures])
+            raise FarsaError(f"selection.rank_by={rank_by}: task={self.task.name} ranks candidates by {offered} "
+                             f"(null: its headline, {self.task.headline})")
         for part in [self.task, *self.devices]:
             part.bind(self.view)
         self.fields = sorted({f for part in [self.task, *self.devices] for f in part.fields})

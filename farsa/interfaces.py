@@ -444,6 +444,8 @@ class Task(WorldPart, abc.ABC):
     worst_trial_fitness: ClassVar[float] = 0.0  # what an unstable simulation's trial scores
     headline: ClassVar[str]  # the key of `report` that is the task's main figure
     headline_higher_is_better: ClassVar[bool] = True  # False for a figure such as a final spread
+    # other report figures a run's candidates may be ranked by (selection.rank_by), higher is better
+    ranking_figures: ClassVar[tuple[str, ...]] = ()
 
     @property
     def control_dt(self) -> float:
@@ -464,8 +466,9 @@ class Task(WorldPart, abc.ABC):
     def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         """One generation's trials, drawn from rng, at this curriculum."""
 
-    def selection_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
-        """The fixed trials a run's candidates are re-tested on (farsa.selection)."""
+    def selection_trials(self, rng: np.random.Generator, curriculum: dict, rank_by: str | None = None) -> dict:
+        """The fixed trials a run's candidates are re-tested on (farsa.selection), ranked by
+        `rank_by` (one of ranking_figures; None: the headline)."""
         return self.training_trials(rng, curriculum)
 
     @abc.abstractmethod

@@ -51,6 +51,9 @@ class SelectionConfig:
     # which genome is post-evaluated at the end of a run and in action=test (see farsa/selection.py)
     parents: bool = True  # re-test the final population's candidates (a GA's parents)
     champions: int = ranged(20, ge=0, le=10000)  # and up to this many distinct per-generation champions; with parents=false and 0: the last best
+    # the report's figure candidates are ranked by; null: the task's headline (the paper's rule).
+    # A task lists the others it offers (Task.ranking_figures), e.g. the grasp's held_long_rate
+    rank_by: Optional[str] = None
 
 
 @dataclasses.dataclass

@@ -9,7 +9,9 @@ and the best there is post-evaluated: the best headline (the task's reported fig
 the grasp's success rate, reaching's % within 5 cm; the lowest where lower is better, as
 aggregation's final spread), then the highest fitness. Fitness
 alone is not enough: a grasp genome that touches and squeezes every ball outscores one
-that lifts a fifth of them. /farsa/selection logs them all.
+that lifts a fifth of them. `selection.rank_by` ranks by another figure the task offers
+instead (the grasp: held_long_rate, the ball still held 5 s, on trials with that hold).
+/farsa/selection logs them all.
 """
 
 from __future__ import annotations
@@ -46,17 +48,18 @@ def candidates(cfg, algorithm, state: dict, best_records: list[dict]) -> list[tu
 def select(experiment, found: list[tuple[str, np.ndarray]], curriculum: dict, chunk: int = 40) -> tuple[np.ndarray, dict]:
     """(the winning genome, the /farsa/selection record): every candidate on the same trials."""
     rng = np.random.default_rng(np.random.SeedSequence(int(experiment.cfg.seed), spawn_key=(SELECTION_STREAM,)))
-    trials = experiment.task.selection_trials(rng, curriculum)
+    task, rank_by = experiment.task, experiment.cfg.selection.get("rank_by")
+    trials = task.selection_trials(rng, curriculum, rank_by)
     genomes = np.stack([genome for _, genome in found])
     scores, headlines = [], []
-    headline = experiment.task.headline
+    headline = rank_by or task.headline
     for start in range(0, len(genomes), chunk):  # the population's batch size: memory stays as in evolution
         fitness, _, details = experiment.evaluate(genomes[start:start + chunk], trials, curriculum=curriculum)
         scores += fitness.tolist()
         headlines += [experiment.task.report({k: v[i] for k, v in details.items()})[headline] for i in range(len(fitness))]
-    sign = 1.0 if experiment.task.headline_higher_is_better else -1.0
+    sign = 1.0 if rank_by or task.headline_higher_is_better else -1.0  # ranking figures: higher is better
     winner = max(range(len(found)), key=lambda i: (sign * headlines[i], scores[i], -i))  # the first of equals
-    record = {"trials": len(next(iter(trials.values()))), "winner": winner, "winner_source": found[winner][0],
+    record = {"trials": len(next(iter(trials.values()))), "rank_by": headline, "winner": winner, "winner_source": found[winner][0],
               "candidates": [{"source": source, "fitness": round(score, 6), headline: round(float(h), 6)}
                              for (source, _), score, h in zip(found, scores, headlines)]}
     return genomes[winner], record

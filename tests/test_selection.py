@@ -6,6 +6,7 @@ import pytest
 
 import farsa
 from farsa import checkpoint
+from farsa.errors import FarsaError
 from farsa.runread import RunRecord
 from farsa.selection import SELECTION_STREAM
 
@@ -28,8 +29,9 @@ def _check_selection(overrides, run_dir):
     genomes = {f"final parent {i}": g for i, g in enumerate(parents)}
     genomes |= {f"champion of generation {b['generation']}": np.array(b["genome"]) for b in record.best}
     rng = np.random.default_rng(np.random.SeedSequence(experiment.cfg.seed, spawn_key=(SELECTION_STREAM,)))
-    trials = experiment.task.selection_trials(rng, result["curriculum"])
-    headline, scores, headlines = experiment.task.headline, [], []
+    trials = experiment.task.selection_trials(rng, result["curriculum"], experiment.cfg.selection.rank_by)
+    assert picked["rank_by"] == (experiment.cfg.selection.rank_by or experiment.task.headline)
+    headline, scores, headlines = experiment.cfg.selection.rank_by or experiment.task.headline, [], []
     for c in picked["candidates"]:
         fitness, _, details = experiment.evaluate(genomes[c["source"]][None], trials, curriculum=result["curriculum"])
         scores.append(fitness[0])
@@ -37,7 +39,8 @@ def _check_selection(overrides, run_dir):
     np.testing.assert_allclose(scores, [c["fitness"] for c in picked["candidates"]], atol=1e-5)
     np.testing.assert_allclose(headlines, [c[headline] for c in picked["candidates"]], atol=1e-5)
     # the best headline (success rate, % reached), then the best fitness
-    best = max(headlines) if experiment.task.headline_higher_is_better else min(headlines)
+    higher = experiment.cfg.selection.rank_by is not None or experiment.task.headline_higher_is_better
+    best = max(headlines) if higher else min(headlines)
     assert headlines[picked["winner"]] == best
     assert scores[picked["winner"]] == max(s for s, h in zip(scores, headlines) if h == best)
     post = record.post_evaluation
@@ -70,3 +73,18 @@ def test_a_run_continued_in_chunks_post_evaluates_each_chunk(tmp_path):
     generations = {int(c["source"].rsplit(" ", 1)[1]) for c in record.messages["/farsa/selection"][1]["candidates"]
                    if c["source"].startswith("champion")}
     assert generations and min(generations) < 4
+
+
+@pytest.mark.slow
+def test_grasp_selection_can_rank_by_the_long_hold(tmp_path):
+    """selection.rank_by=held_long_rate: the candidates hold each ball 5 s, and the best holder wins."""
+    experiment, picked, trials = _check_selection(GRASP + ["selection.rank_by=held_long_rate"], tmp_path / "run")
+    assert (trials["hold_steps"] == experiment.cfg.task.long_hold_steps).all()
+    assert {"held_long_rate"} <= set(picked["candidates"][0])
+
+
+def test_an_unknown_ranking_figure_is_refused_naming_the_offered_ones():
+    with pytest.raises(FarsaError, match=r"selection.rank_by=held_long_rate: task=reach ranks candidates by null \(null: its"):
+        farsa.compile(farsa.compose(REACH + ["selection.rank_by=held_long_rate"]))
+    with pytest.raises(FarsaError, match=r"selection.rank_by=held: task=reach_grasp ranks candidates by null \| held_long_rate \| lifted_rate"):
+        farsa.compile(farsa.compose(GRASP + ["selection.rank_by=held"]))

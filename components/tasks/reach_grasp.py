@@ -170,9 +170,12 @@ class ReachGrasp(Task):
     def training_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
         return {"ball": self.ball_positions(rng, self.trials(curriculum))}
 
-    def selection_trials(self, rng: np.random.Generator, curriculum: dict) -> dict:
-        """As many balls as the curriculum's last level (28), whatever level the run reached."""
-        return {"ball": self.ball_positions(rng, max(self.cfg.curriculum.trials))}
+    def selection_trials(self, rng: np.random.Generator, curriculum: dict, rank_by: str | None = None) -> dict:
+        """As many balls as the curriculum's last level (28), whatever level the run reached; held
+        for the long hold where the candidates are ranked by it."""
+        balls = self.ball_positions(rng, max(self.cfg.curriculum.trials))
+        long_hold = {"hold_steps": np.full(len(balls), max(self.cfg.hold_steps, self.cfg.long_hold_steps))}
+        return {"ball": balls} | (long_hold if rank_by == "held_long_rate" else {})
 
     def post_evaluation_trials(self) -> dict:
         """The 100 balls, each held for the long hold (the paper's success is read on the way)."""
@@ -272,6 +275,7 @@ class ReachGrasp(Task):
         return {k: np.where(stable, np.nan_to_num(details[k]), 0.0).mean(axis=1) for k in COMPONENTS}
 
     headline = "success_rate"
+    ranking_figures = ("held_long_rate", "lifted_rate")
 
     def focus_sites(self) -> list[int]:
         return [self.hand_site, self.ball_site]
