@@ -332,6 +332,10 @@ class Neuron(Component, abc.ABC):
     params_per_neuron: ClassVar[int] = 0  # evolvable parameters each neuron adds (e.g. a time constant)
     param_names: ClassVar[tuple] = ()
 
+    def decoded(self, params: np.ndarray) -> dict[str, float]:
+        """One neuron's parameters (params_per_neuron genes) as activate uses them, by name."""
+        return {name: float(value) for name, value in zip(self.param_names, params)}
+
     def __init__(self, cfg=None):
         super().__init__(cfg)
 
@@ -389,6 +393,17 @@ class Network(Component, abc.ABC):
     def neuron_labels(self) -> list[str]:
         """Every neuron a lesion or clamp can name."""
         return []
+
+    def connections(self, row: int = 0) -> list[tuple[str, str, float | None]]:
+        """(from, to, weight) of each connection of loaded network `row`, by neuron label ("sensor.0",
+        "hidden.2", "motor.1"; a connection within a layer is recurrent, from the previous step); weight
+        None: a connection with no weight (an RBF unit's input). What the workbench draws."""
+        return []
+
+    def neuron_parameters(self, row: int = 0) -> dict[str, dict[str, float]]:
+        """label -> the parameters of that neuron of loaded network `row` (its bias, time constant,
+        centre...), decoded as the network uses them. The workbench shows them on hover."""
+        return {}
 
     def squared_error_gradient(self, genome: np.ndarray, inputs: np.ndarray, targets: np.ndarray) -> tuple[float, np.ndarray]:
         """For algorithm=backprop: the squared error of one genome's motors against targets (N, n_out),

@@ -159,3 +159,38 @@ def test_backprop_refuses_a_network_with_state_by_name(option, message):
     network = Layered(LayeredConfig(hidden=2, **option), ["s:a"], ["m:x"])
     with pytest.raises(FarsaError, match=message):
         network.squared_error_gradient(np.zeros(network.num_parameters), np.zeros((1, 1)), np.zeros((1, 1)))
+
+
+@pytest.mark.parametrize("options", [{}, {"recurrent_hidden": True, "recurrent_motors": True, "input_to_motors": True},
+                                     {"neuron": "leaky_integrator", "motor_neuron": "leaky_integrator"}])
+def test_a_layered_network_declares_every_parameter_as_a_connection_or_a_neurons_own(options):
+    """What the workbench draws and shows on hover: each gene once, decoded as the network uses it."""
+    from farsa.gui import network_view
+
+    network = _layered(**options)
+    genome = np.random.default_rng(3).uniform(-5, 5, (2, network.num_parameters))
+    network.load(genome, 1)
+    weights = network.connections(1)
+    own = network.neuron_parameters(1)
+    shown = [w for *_, w in weights] + [v for values in own.values() for v in values.values()]
+    assert len(shown) == network.num_parameters
+    decoded = np.abs(genome[1]) / 5 if "leaky_integrator" in options.values() else genome[1]
+    for value in shown:  # every one is a gene of row 1 (or a leaky neuron's decoded time constant)
+        assert np.isclose(genome[1], value).any() or np.isclose(decoded, value).any(), value
+    if options.get("recurrent_hidden"):
+        assert ("hidden.0", "hidden.1", float(network.w_hidden_hidden[1, 0, 1])) in weights
+    drawing = network_view.svg(network, np.zeros(3), np.zeros(2), np.zeros(2), {})
+    assert drawing.count("weight ") == len(weights) and "bias" in drawing
+
+
+def test_an_rbf_network_is_drawn_from_its_declared_connections():
+    from farsa.components.networks.rbf import Rbf, RbfConfig
+    from farsa.gui import network_view
+
+    network = Rbf(RbfConfig(units=4), ["s:a", "s:b", "s:c"], ["m:x", "m:y"])
+    network.load(np.random.default_rng(0).uniform(-5, 5, (1, network.num_parameters)), 1)
+    weights = network.connections()
+    assert len(weights) == 3 * 4 + 4 * 2 and sum(w is None for *_, w in weights) == 3 * 4  # inputs: centres, no weights
+    assert set(network.neuron_parameters()["hidden.2"]) == {"width", "centre[0]", "centre[1]", "centre[2]"}
+    drawing = network_view.svg(network, np.zeros(3), np.zeros(4), np.zeros(2), {})
+    assert drawing.count("<line") >= len(weights) and drawing.count("weight ") == 4 * 2 and "centre[1]" in drawing

@@ -238,6 +238,43 @@ class Layered(NeuronClamps, Network):
         return Kernel(_step_kernel(activate, self.n_in, h, self.n_out), (self.T, w_in, self.b_hidden.reshape(P, h), params, self.w_out,
                                                self.b_out.reshape(P, self.n_out), hidden, motor))
 
+    def connections(self, row: int = 0) -> list[tuple[str, str, float | None]]:
+        found = []
+
+        def add(weights, sources, targets):
+            if weights is None:
+                return
+            for a, source in enumerate(sources):
+                for b, target in enumerate(targets):
+                    found.append((source, target, float(weights[row, a, b])))
+
+        hidden = [f"hidden.{j}" for j in range(self.n_hidden)]
+        evolved_in = [f"sensor.{i}" for i in self.evolved_in]
+        motors = [f"motor.{k}" for k in self.evolved_out]
+        add(self.w_in_hidden if self.n_hidden else None, evolved_in, hidden)
+        add(self.w_hidden_hidden, hidden, hidden)
+        add(self.w_out, hidden if self.n_hidden else evolved_in, motors)
+        add(self.w_in_motors, evolved_in, motors)
+        add(self.w_out_out, motors, motors)
+        for circuit in self.circuits:  # hand-set: the same for every genome
+            weights = np.asarray(circuit["weights"])
+            found += [(f"sensor.{i}", f"motor.{k}", float(weights[a, b])) for a, i in enumerate(circuit["inputs"])
+                      for b, k in enumerate(circuit["outputs"])]
+        return found
+
+    def neuron_parameters(self, row: int = 0) -> dict[str, dict[str, float]]:
+        found = {}
+        for j in range(self.n_hidden):
+            found[f"hidden.{j}"] = {"bias": float(self.b_hidden[row, 0, j])} | (
+                self.neuron.decoded(self.hidden_params[row, 0, j]) if self.hidden_params is not None else {})
+        for b, k in enumerate(self.evolved_out):
+            found[f"motor.{k}"] = {"bias": float(self.b_out[row, 0, b])} | (
+                self.motor_neuron.decoded(self.motor_params[row, 0, b]) if self.motor_params is not None else {})
+        for circuit in self.circuits:
+            for b, k in enumerate(circuit["outputs"]):
+                found[f"motor.{k}"] = {"bias": float(np.asarray(circuit["biases"])[b])}
+        return found
+
     def hidden_state(self, row: int) -> np.ndarray:
         return np.array(self.hidden[row // self.T, row % self.T], dtype=float) if self.n_hidden else np.zeros(0)
 

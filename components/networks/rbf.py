@@ -82,6 +82,16 @@ class Rbf(NeuronClamps, Network):
         self._apply_clamp("motor", motor)
         return motor.reshape(self.P * self.T, self.n_out)
 
+    def connections(self, row: int = 0) -> list[tuple[str, str, float | None]]:
+        units = range(self.n_hidden)
+        return ([(f"sensor.{i}", f"hidden.{j}", None) for i in range(self.n_in) for j in units]  # a centre, not a weight
+                + [(f"hidden.{j}", f"motor.{k}", float(self.w_out[row, j, k])) for j in units for k in range(self.n_out)])
+
+    def neuron_parameters(self, row: int = 0) -> dict[str, dict[str, float]]:
+        found = {f"hidden.{j}": {"width": float(self.widths[row, j])} | {
+            f"centre[{i}]": float(self.centres[row, j, i]) for i in range(self.n_in)} for j in range(self.n_hidden)}
+        return found | {f"motor.{k}": {"bias": float(self.b_out[row, 0, k])} for k in range(self.n_out)}
+
     def hidden_state(self, row: int) -> np.ndarray:
         return np.array(self.hidden[row // self.T, row % self.T], dtype=float)
 

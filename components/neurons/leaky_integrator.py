@@ -23,6 +23,9 @@ class LeakyIntegrator(Neuron):
         alpha = np.minimum(np.abs(params[..., 0]) / PARAMETER_RANGE, 1.0)
         return alpha * previous + (1.0 - alpha) * logistic(net)
 
+    def decoded(self, params):
+        return {"alpha": float(min(abs(params[0]) / PARAMETER_RANGE, 1.0))}
+
     def kernel(self):
         return _activate_one
 

@@ -1,6 +1,8 @@
-"""The controller drawn as layers of labelled neurons (SVG): connections blue for positive and
-red for negative weights, as wide as their magnitude; each neuron filled by its output;
-lesioned neurons crossed out, driven ones ringed."""
+"""The controller drawn as layers of labelled neurons (SVG), from the connections the network
+declares (`Network.connections`): blue for positive and red for negative weights, as wide as
+their magnitude, grey where a connection has no weight (an RBF unit's input), arcs within a
+layer for recurrent ones; each neuron filled by its output; lesioned neurons crossed out, driven
+ones ringed. Hovering a connection shows its weight; a neuron, its output and parameters."""
 
 from __future__ import annotations
 
@@ -21,30 +23,6 @@ def neuron_names(network) -> dict[str, str]:
     return names
 
 
-def connections(network) -> list[tuple[str, int, str, int, float]]:
-    """(from layer, index, to layer, index, weight) of the loaded network's first genome."""
-    found = []
-    if getattr(network, "n_hidden", 0) and getattr(network, "w_in_hidden", None) is not None:
-        for i, sensor in enumerate(network.evolved_in):
-            for j in range(network.n_hidden):
-                found.append(("sensor", int(sensor), "hidden", j, float(network.w_in_hidden[0, i, j])))
-        source = [("hidden", j) for j in range(network.n_hidden)]
-    elif getattr(network, "evolved_in", None) is not None:
-        source = [("sensor", int(i)) for i in network.evolved_in]
-    else:
-        return found
-    w_out = getattr(network, "w_out", None)
-    if w_out is not None:
-        for a, (layer, index) in enumerate(source):
-            for b, motor in enumerate(network.evolved_out):
-                found.append((layer, index, "motor", int(motor), float(w_out[0, a, b])))
-    for circuit in getattr(network, "circuits", []):
-        for a, sensor in enumerate(circuit["inputs"]):
-            for b, motor in enumerate(circuit["outputs"]):
-                found.append(("sensor", int(sensor), "motor", int(motor), float(circuit["weights"][a, b])))
-    return found
-
-
 def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, clamp: dict[str, float],
         width: int = 380) -> str:
     layers = {"sensor": (list(network.inputs), sensors), "hidden": ([f"hidden.{j}" for j in range(len(hidden))], hidden),
@@ -63,13 +41,21 @@ def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, cl
         for k in range(len(labels)):
             where[layer, k] = (columns[layer], top + k * row)
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="9">']
-    weights = connections(network)
-    biggest = max((abs(w) for *_, w in weights), default=1.0) or 1.0
-    for a, i, b, j, w in weights:
-        (x1, y1), (x2, y2) = where[a, i], where[b, j]
-        colour = "#2b6cd4" if w >= 0 else "#d43b2b"
-        parts.append(f'<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}" stroke="{colour}" '
-                     f'stroke-width="{0.3 + 2.7 * abs(w) / biggest:.2f}" opacity="0.55"/>')
+    weights = network.connections(0)
+    biggest = max((abs(w) for *_, w in weights if w is not None), default=1.0) or 1.0
+    for a, b, w in weights:
+        (x1, y1), (x2, y2) = where[_place(a)], where[_place(b)]
+        colour = "#999" if w is None else "#2b6cd4" if w >= 0 else "#d43b2b"
+        width = 0.6 if w is None else 0.3 + 2.7 * abs(w) / biggest
+        hint = f"{names.get(a, a)} -> {names.get(b, b)}" + ("" if w is None else f": weight {w:.4g}")
+        if x1 == x2:  # within a layer (recurrent): an arc beside the column
+            bend = x1 + 25 + 0.5 * abs(y2 - y1) + (12 if y1 == y2 else 0)
+            shape = f'<path d="M {x1} {y1} C {bend} {y1 - 10} {bend} {y2 + 10} {x2} {y2}" fill="none" '
+        else:
+            shape = f'<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}" '
+        parts.append(f'{shape}stroke="{colour}" stroke-width="{width:.2f}" opacity="0.55"><title>{html.escape(hint)}</title>'
+                     + ("</path>" if x1 == x2 else "</line>"))
+    own = network.neuron_parameters(0)
     for layer, (labels, values) in layers.items():
         for k, label in enumerate(labels):
             x, y = where[layer, k]
@@ -78,7 +64,8 @@ def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, cl
             name = label if layer == "hidden" else f"{layer}.{k}"
             ring = "#1a9c3a" if name in clamp and clamp[name] != 0.0 else "#222"
             parts.append(f'<circle cx="{x}" cy="{y}" r="7" fill="rgb(255,{shade},{int(shade * 0.4)})" stroke="{ring}" '
-                         f'stroke-width="{2.5 if name in clamp else 1}"><title>{html.escape(name)}: {value:.3f}</title></circle>')
+                         f'stroke-width="{2.5 if name in clamp else 1}"><title>{html.escape(_hover(names.get(name, name), value, own.get(name, {})))}'
+                         f'</title></circle>')
             if name in clamp and clamp[name] == 0.0:  # lesioned
                 parts.append(f'<line x1="{x - 8}" y1="{y - 8}" x2="{x + 8}" y2="{y + 8}" stroke="#000" stroke-width="2"/>')
             text = html.escape(names.get(name, name))
@@ -86,3 +73,12 @@ def svg(network, sensors: np.ndarray, hidden: np.ndarray, motors: np.ndarray, cl
             parts.append(f'<text x="{x + dx}" y="{y + 3}" text-anchor="{anchor}">{text}</text>')
     parts.append("</svg>")
     return "".join(parts)
+
+
+def _place(label: str) -> tuple[str, int]:
+    layer, index = label.split(".")
+    return layer, int(index)
+
+
+def _hover(name: str, value: float, parameters: dict[str, float]) -> str:
+    return "\n".join([f"{name}: output {value:.3f}", *(f"{key} {v:.4g}" for key, v in parameters.items())])
