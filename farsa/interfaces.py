@@ -470,6 +470,11 @@ class Task(WorldPart, abc.ABC):
         """After bind: the sites a viewer frames, the hand first, then what it works on; [] for none."""
         return []
 
+    def verdict_step(self) -> int:
+        """The first control step (0-based) at which the trial's success is decided (the grasp: its
+        hold test); before it the workbench's running terms only say what an end there would give."""
+        return 0
+
     def team(self) -> Team:
         return Team()
 

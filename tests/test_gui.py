@@ -137,9 +137,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             for name in ("sensor.0 target-l_palm.x", "hidden.3", "motor.5 l_elbow"):
                 assert page.get_by_label(name, exact=True).count() == 1, name
             _choose(page, "motor.0 torso_yaw", "drive")
-            box = page.locator("label", has_text="motor.0 output").first.locator("xpath=ancestor::div[2]").locator("input").last
-            box.fill("0.25")  # the slider's number box
-            box.press("Enter")
+            _slider(page, "motor.0 output", "0.25")
             time.sleep(0.5)
             page.get_by_role("button", name="step", exact=True).click()
             page.wait_for_function("() => document.body.innerText.includes('motors: 0.250')", timeout=30000)
@@ -166,6 +164,13 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
     figure = float(re.search(r"reached_percent ([0-9.]+)", cli.stdout).group(1))
     assert shown == pytest.approx(figure, abs=1e-3)
     assert list((reach_run / "workbench").glob("*/run.mcap"))  # the page's post-evaluation, logged in the run
+
+
+def _slider(page, label: str, value: str) -> None:
+    """Type a value into a slider's number box."""
+    box = page.locator("label", has_text=label).first.locator("xpath=ancestor::div[2]").locator("input").last
+    box.fill(value)
+    box.press("Enter")
 
 
 def _pixels(page) -> np.ndarray:
@@ -329,3 +334,107 @@ def test_the_robots_sides_and_hands_read_apart_and_props_keep_their_colours():
     assert np.all(part_colour("icub/r_thumb_2", grey)[:3] < right[:3])  # the hand darker than its arm
     ball = np.array([0.1, 0.8, 0.1, 1.0])
     np.testing.assert_array_equal(part_colour("ball", ball), ball)
+
+
+GRASP_SNAPSHOT = pathlib.Path(__file__).resolve().parents[1] / "outputs" / "long-runs" / "reach_grasp-pilot-seed4"
+
+
+def _projection(camera, point) -> np.ndarray:
+    """Where point falls in the browser's view, in [-1, 1] x [-1, 1] when on the canvas, from the
+    camera the page reports (position, look-at, up, vertical field of view, aspect)."""
+    position, look_at, up = (np.asarray(v, dtype=float) for v in (camera.position, camera.look_at, camera.up_direction))
+    forward = (look_at - position) / np.linalg.norm(look_at - position)
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    offset = np.asarray(point, dtype=float) - position
+    depth = offset @ forward
+    assert depth > 0, "the point is behind the camera"
+    half = np.tan(camera.fov / 2)
+    return np.array([offset @ right / (depth * half * camera.aspect), offset @ true_up / (depth * half)])
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
+    """The grasp pilot's seed 4 (outputs/long-runs) on the page: the camera frames the ball at load, playing
+    trial 1 (area 1, where it grasps) reaches the hand's first touch of the ball, whose contacts the 3D view
+    draws, and the names of the neurons are the network view's everywhere. FARSA_SCREENSHOTS=DIR keeps the
+    screenshots at the first contact and at the hold test (the docs' own)."""
+    import os
+
+    import viser
+    from playwright.sync_api import sync_playwright
+
+    from farsa.gui.app import Workbench
+    from farsa.gui.scene import CONTACT_COLOUR
+
+    run = tmp_path / "run"
+    shutil.copytree(GRASP_SNAPSHOT, run)
+    port = _free_port()
+    server = viser.ViserServer(host="127.0.0.1", port=port, verbose=False)
+    keep = pathlib.Path(os.environ.get("FARSA_SCREENSHOTS", tmp_path))
+    try:
+        bench = Workbench(run, server)
+        ball = bench.experiment.model.body("ball").id
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
+                "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+                "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
+            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page.goto(f"http://127.0.0.1:{port}")
+            page.wait_for_selector("text=fitness so far", timeout=60000)
+            page.get_by_label("trial", exact=True).fill("1")
+            page.get_by_role("button", name="load", exact=True).click()
+            page.wait_for_function("() => document.body.innerText.includes('trial 1 of')", timeout=30000)
+            time.sleep(1.0)  # the page reports its camera
+            client = next(iter(server.get_clients().values()))
+            where = _projection(client.camera, bench.scene.data.xpos[ball])
+            assert np.all(np.abs(where) < 0.9), where  # the ball inside the canvas, not at its edge
+            # play to the hand's first touch of the ball, as the timeline's events announce it
+            _slider(page, "speed (x real time)", "5")
+            page.get_by_role("button", name="play", exact=True).click()
+            page.wait_for_function("() => document.body.innerText.includes('the hand touches the ball')", timeout=120000)
+            page.get_by_role("button", name="pause", exact=True).click()
+            touch = next(e for e in bench.events if "touches the ball" in e)
+            _slider(page, "timeline (step)", touch.split(":")[0].split()[1])  # back to that step
+            page.wait_for_function("() => document.body.innerText.includes('looking back')", timeout=30000)
+            listed = re.search(r"touching: (.*)", page.inner_text("body")).group(1)
+            assert re.search(r"ball - r_\w+", listed), listed  # a finger or the palm on the ball
+            time.sleep(1.0)
+            page.screenshot(path=str(keep / "grasp-first-contact.png"))
+            pixels = _pixels(page)
+            marked = np.all(np.abs(pixels.astype(int) - CONTACT_COLOUR) < 40, axis=-1)
+            assert marked.sum() > 20, marked.sum()  # the contact markers, drawn in their own colour
+            # one name per neuron: the network view's labels are the mixer's
+            page.get_by_text("Lesions and mixer").click()
+            drawn = set(page.locator("svg text").all_text_contents())
+            names = set(network_view_names(bench))
+            assert names <= drawn, names - drawn
+            for name in names:
+                assert page.get_by_label(name, exact=True).count() == 1, name
+            # on to the trial's end; the hold test: the table goes, and the page says so; a success is
+            # announced only from the task's verdict (a ball on the table under a finger is no success)
+            page.get_by_role("button", name="play", exact=True).click()
+            bench.live.join()  # (it may have run to its end already)
+            table = next(e for e in bench.events if "the task moves a prop" in e)
+            verdict = bench.experiment.task.verdict_step()
+            assert int(table.split(":")[0].split()[1]) == bench.experiment.task.steps  # its last step with the table (1-based)
+            assert all(int(e.split(":")[0].split()[1]) > verdict for e in bench.events if e.endswith(("success", "lifted")))
+            _slider(page, "timeline (step)", str(verdict + 20))  # a second after the paper's test, the table gone
+            page.wait_for_function(f"() => document.body.innerText.includes('step {verdict + 20} of')", timeout=30000)
+            _choose(page, "camera", "the task, from the side")  # the torso bends over the ball: see it across
+            time.sleep(1.5)
+            held = bench.live.frames[verdict + 19]
+            bench.scene.update(held.qpos, held.mocap_pos)
+            assert np.all(np.abs(_projection(client.camera, bench.scene.data.xpos[ball])) < 0.9)
+            page.screenshot(path=str(keep / "grasp-hold-test.png"))
+            browser.close()
+        bench.live.close()
+    finally:
+        server.stop()
+
+
+def network_view_names(bench) -> list[str]:
+    from farsa.gui import network_view
+
+    return list(network_view.neuron_names(bench.network).values())

@@ -280,6 +280,9 @@ class ReachGrasp(Task):
     def focus_sites(self) -> list[int]:
         return [self.hand_site, self.ball_site]
 
+    def verdict_step(self) -> int:
+        return self.steps + self.cfg.hold_steps - 1  # the paper's test: the table gone hold_steps
+
     def report(self, details: dict) -> dict:
         """The paper's success rate, with the long hold's and the lift's beside it, and by area:
         each rate, where the palm ended (its spread across areas: one place for all is area-blind)

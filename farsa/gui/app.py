@@ -184,7 +184,7 @@ class Workbench:
         if load != self.loads:
             return  # a closed trial's last words
         previous = self.live.frames[-2] if self.live is not None and len(self.live.frames) > 1 else None
-        self.events += trial_events(previous, frame, self.robot_bodies)
+        self.events += trial_events(previous, frame, self.robot_bodies, self.experiment.task.verdict_step())
         self.trace.append(np.concatenate([frame.sensors, frame.hidden, frame.motors]))
         live = self.live  # None while the trial is being made: it starts paused
         finished, playing = (live.finished, live.playing) if live is not None else (False, False)
@@ -212,6 +212,8 @@ class Workbench:
         self.scene.show_contacts(frame.contacts)
         fitness = "n/a" if frame.fitness is None else f"{frame.fitness:.4g}"
         terms = ", ".join(f"{k} {v:.3g}" for k, v in frame.terms.items())
+        if frame.step < self.experiment.task.verdict_step():
+            terms = f"were the trial to end here: {terms}"
         self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
                                f"trial {int(self.trial.value)} of 0..{self.trials_count - 1}  \nfitness so far: **{fitness}**  \n"
                                f"{terms}  \ntouching: {touching(frame.contacts)}  \n"
@@ -362,9 +364,11 @@ def config_table(cfg) -> str:
 CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; overflow-wrap: anywhere"
 
 
-def trial_events(previous, frame, robot: set[str]) -> list[str]:
+def trial_events(previous, frame, robot: set[str], verdict_step: int = 0) -> list[str]:
     """What happened at this step, against the one before: the robot's first touch of each body, a prop the
-    task moved (the grasp's table taken away), a term that switched on (the ball lost, the trial a success)."""
+    task moved (the grasp's table taken away), a term that switched on (the ball lost; from the task's
+    verdict step on, the trial a success or the ball lifted: before it they only say what an end there
+    would give, a ball resting on the table under a finger "held")."""
     if previous is None:
         return []
     found, step = [], frame.step + 1
@@ -377,7 +381,9 @@ def trial_events(previous, frame, robot: set[str]) -> list[str]:
     if previous.mocap_pos.shape == frame.mocap_pos.shape and np.abs(frame.mocap_pos - previous.mocap_pos).max(initial=0) > 0.05:
         found.append(f"step {step}: the task moves a prop (the table goes, or a new target)")
     for term in ("lost", "success", "lifted"):
-        if frame.terms.get(term, 0.0) > 0.5 >= previous.terms.get(term, 0.0):
+        decided = term == "lost" or frame.step >= verdict_step
+        before = previous.terms.get(term, 0.0) if previous.step >= verdict_step or term == "lost" else 0.0
+        if decided and frame.terms.get(term, 0.0) > 0.5 >= before:
             found.append(f"step {step}: {term}")
     return found
 
