@@ -28,6 +28,8 @@ import abc
 import dataclasses
 from typing import Any, Callable, ClassVar, Dict, List, Mapping
 
+import numba
+
 import mujoco
 import numpy as np
 
@@ -42,10 +44,15 @@ class ComponentConfig:
     name: str = "???"
 
 
+# how a kernel's function is compiled: inlined where an engine's loop calls it, since a call copies
+# its argument tuple and hides the caller's arrays from the compiler (1.1x the reach's trial loop)
+kernel_function = numba.njit(cache=True, inline="always")
+
+
 @dataclasses.dataclass(frozen=True)
 class Kernel:
-    """A component's batched work for one simulation, compiled: `function` is a numba njit
-    function called as function(b, ..., args) inside an engine's loop over simulations b
+    """A component's batched work for one simulation, compiled: `function` is a numba function
+    (@kernel_function) called as function(b, ..., args) inside an engine's loop over simulations b
     (each kind's `kernel` says the arguments), `args` a tuple of its arrays and numbers.
     It must compute what the numpy method does, in the same order of operations. `sites`:
     the site ids it reads, where it reads any (the loop keeps only those current)."""

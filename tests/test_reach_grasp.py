@@ -186,6 +186,10 @@ def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_ex
     assert task.report(details)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0, "area_2": 0.0, "area_3": 100.0}
     few = {k: v[:2] for k, v in details.items()}
     assert task.report(few)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0}
+    unstable = details | {f"palm_{axis}": np.where(np.arange(6) % 4 == 1, np.nan, 0.1) for axis in "xyz"}
+    report = task.report(unstable)  # area 1's trials all went unstable: no palm there, the spread from the rest
+    assert report["by_area"][1]["palm x cm"] is None and report["by_area"][0]["palm x cm"] == 10.0
+    assert report["palm_spread_cm"] == 0.0
 
 
 PINCH = json.loads((pathlib.Path(__file__).parent / "data" / "pinch_genome.json").read_text())

@@ -5,10 +5,9 @@ from __future__ import annotations
 import dataclasses
 from typing import Dict, List
 
-import numba
 import numpy as np
 
-from farsa.interfaces import Actuator, DeviceConfig, Kernel, PerJoint
+from farsa.interfaces import Actuator, DeviceConfig, Kernel, PerJoint, kernel_function
 from farsa.ranges import ranged
 
 
@@ -62,7 +61,7 @@ class JointServo(PerJoint, Actuator):
         return Kernel(function, (self.target, self.ctrl_ids, self.low, self.high, self.max_step, *extra))
 
 
-@numba.njit(cache=True)
+@kernel_function
 def apply_one(b, j, velocity_fraction, ctrl, target, ctrl_ids, low, high, max_step):  # pragma: no cover - compiled
     """JointServo.apply for joint j of simulation b."""
     moved = target[b, j] + velocity_fraction * max_step

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 
-import numba
+
+from farsa.interfaces import kernel_function
 import numpy as np
 
 from farsa.registry import register
@@ -36,7 +37,7 @@ class JointAngle(JointServo):
         return self.servo_kernel(_write_one, self.cfg.gain, self.control_dt)
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step, gain, control_dt = args
     for j in range(command.shape[1]):

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
-import numba
+
+from farsa.interfaces import kernel_function
 
 from farsa.registry import register
 
@@ -27,7 +28,7 @@ class JointVelocity(JointServo):
         return self.servo_kernel(_write_one)
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step = args
     for j in range(command.shape[1]):

@@ -22,14 +22,14 @@ from __future__ import annotations
 
 import concurrent.futures
 import dataclasses
-import warnings
+import functools
 
 import mujoco
 import numba
 import numpy as np
 
 from farsa.errors import FarsaError
-from farsa.interfaces import ComponentConfig, Engine
+from farsa.interfaces import ComponentConfig, Engine, kernel_function
 from farsa.registry import register
 
 from ._batch import ArraySimulation, numba_threads, running
@@ -147,17 +147,15 @@ class KinematicSimulation(ArraySimulation):
             return None
         steps_run = np.zeros(self.nsim, dtype=np.int64)
         read = np.array(sorted({*sensor.sites, *task.sites}), dtype=np.int64)  # the sites kept current in the loop
-        args = (steps, self.qpos, self.qvel, self.ctrl, self.mocap_pos, self.xpos, self.xmat, self.site_xpos,
-                self.failed, self.servo_qpos, self.servo_dof, self.control_dt, self._site_paths(read), self._folded,
-                inputs, outputs, sensor.function, sensor.args, network.function, network.args, actuator.function,
-                actuator.args, task.function, task.args, steps_run)
-        with warnings.catch_warnings():  # numba calls passing functions as arguments experimental; farsa's tests cover it
-            warnings.simplefilter("ignore", numba.NumbaExperimentalFeatureWarning)
-            if self.threads == 1:
-                _run_trials(0, 1, *args)
-            else:
-                with concurrent.futures.ThreadPoolExecutor(self.threads) as pool:
-                    list(pool.map(lambda first: _run_trials(first, self.threads, *args), range(self.threads)))
+        run = _trial_loop(sensor.function, network.function, actuator.function, task.function)
+        args = (steps, self.qpos, self.qvel, self.ctrl, self.mocap_pos, self.site_xpos, self.failed, self.servo_qpos,
+                self.servo_dof, self.control_dt, self._site_paths(read), self._folded, inputs, outputs, sensor.args,
+                network.args, actuator.args, task.args, steps_run)
+        if self.threads == 1:
+            run(0, 1, *args)
+        else:
+            with concurrent.futures.ThreadPoolExecutor(self.threads) as pool:
+                list(pool.map(lambda first: run(first, self.threads, *args), range(self.threads)))
         self._forward(None)  # every site, as the step loop leaves them
         return int(steps_run.sum())
 
@@ -169,35 +167,37 @@ def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, chain, s
             _forward_one(b, qpos, mocap_pos, xpos, xmat, site_xpos, chain, sites)
 
 
-def _trials(first, stride, steps, qpos, qvel, ctrl, mocap_pos, xpos, xmat, site_xpos, failed, servo_qpos, servo_dof, control_dt,
-                paths, folded, inputs, outputs, sense, sense_args, think, think_args, act, act_args, goes_on, task_args,
-                steps_run):  # pragma: no cover - compiled
-    """The trials of simulations first, first + stride, ..., as the step loop runs them: read, network, write,
-    step, task."""
-    for b in range(first, qpos.shape[0], stride):
-        for step in range(steps):
-            sense(b, site_xpos, inputs, sense_args)
-            think(b, inputs, outputs, think_args)
-            act(b, outputs, ctrl, act_args)
-            for j in range(len(servo_qpos)):  # ideal servos: the angle is the target
-                previous = qpos[b, servo_qpos[j]]
-                qpos[b, servo_qpos[j]] = ctrl[b, j]
-                qvel[b, servo_dof[j]] = (qpos[b, servo_qpos[j]] - previous) / control_dt
-            for j in range(qpos.shape[1]):
-                if not np.isfinite(qpos[b, j]):
-                    failed[b] = True
-            if failed[b]:  # a NaN command ends only its own trial
+@functools.lru_cache(maxsize=None)
+def _trial_loop(sense, think, act, goes_on):
+    """The trials of simulations first, first + stride, ..., as the step loop runs them (read, network,
+    write, step, task), compiled with these kernels inlined. Once a process for each set of kernels
+    (a few seconds; not cacheable, since the kernels are its constants); it holds no GIL, so threads
+    run it on interleaved simulations."""
+
+    @numba.njit(nogil=True)
+    def run(first, stride, steps, qpos, qvel, ctrl, mocap_pos, site_xpos, failed, servo_qpos, servo_dof, control_dt, paths,
+            folded, inputs, outputs, sense_args, think_args, act_args, task_args, steps_run):  # pragma: no cover - compiled
+        for b in range(first, qpos.shape[0], stride):
+            for step in range(steps):
+                sense(b, site_xpos, inputs, sense_args)
+                think(b, inputs, outputs, think_args)
+                act(b, outputs, ctrl, act_args)
+                for j in range(len(servo_qpos)):  # ideal servos: the angle is the target
+                    previous = qpos[b, servo_qpos[j]]
+                    qpos[b, servo_qpos[j]] = ctrl[b, j]
+                    qvel[b, servo_dof[j]] = (qpos[b, servo_qpos[j]] - previous) / control_dt
                 for j in range(qpos.shape[1]):
-                    qpos[b, j] = np.nan_to_num(qpos[b, j])
-            _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded)
-            steps_run[b] += 1
-            if failed[b] or not goes_on(b, qpos, step, task_args):
-                break
+                    if not np.isfinite(qpos[b, j]):
+                        failed[b] = True
+                if failed[b]:  # a NaN command ends only its own trial
+                    for j in range(qpos.shape[1]):
+                        qpos[b, j] = np.nan_to_num(qpos[b, j])
+                _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded)
+                steps_run[b] += 1
+                if failed[b] or not goes_on(b, qpos, step, task_args):
+                    break
 
-
-# compiled for the kernels it is given (first-class functions: not cacheable), once a process: a few seconds
-# serial, 3x that with parallel=True, so threads run it on interleaved simulations instead (it holds no GIL)
-_run_trials = numba.njit(nogil=True)(_trials)
+    return run
 
 
 def _folded_chain(model: mujoco.MjModel, rot: np.ndarray) -> tuple:
@@ -219,7 +219,7 @@ def _folded_chain(model: mujoco.MjModel, rot: np.ndarray) -> tuple:
     return place, shift, anchor, hinge, model.body_mocapid.astype(np.int64), turn
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded):  # pragma: no cover - compiled
     """The world positions of simulation b's read sites (paths: _site_paths), without the body frames."""
     read, starts, bodies, points, trig = paths

@@ -341,7 +341,7 @@ def _step_kernel(activate, inputs: int, hidden_size: int, outputs: int):
     """Layered.step for one row b, with this hidden neuron and these layer sizes (one compiled
     function each: constant sizes let the compiler unroll the sums, measured 1.1x the network)."""
 
-    @numba.njit
+    @numba.njit(inline="always")  # as kernel_function, uncached: one per neuron and sizes
     def step(b, x, out, args):  # pragma: no cover - compiled
         copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
         p = b // copies
@@ -350,11 +350,14 @@ def _step_kernel(activate, inputs: int, hidden_size: int, outputs: int):
             for i in range(inputs):
                 net += x[b, i] * w_in[p, i, j]
             hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params, p, j)
-        layer, width = (hidden, hidden_size) if hidden_size else (x, inputs)  # what feeds the motors
         for k in range(outputs):
             net = 0.0
-            for j in range(width):
-                net += layer[b, j] * w_out[p, j, k]
+            if hidden_size:  # a constant: the compiler keeps one of the two sums
+                for j in range(hidden_size):
+                    net += hidden[b, j] * w_out[p, j, k]
+            else:
+                for i in range(inputs):
+                    net += x[b, i] * w_out[p, i, k]
             out[b, k] = logistic_one(net + b_out[p, k])
             motor[b, k] = out[b, k]
 

@@ -1,10 +1,9 @@
 """NNFw's Gaussian output function with its defaults (centre 0, variance 1, max 1):
 o = exp(-net^2). A unit answers to a band of net input, not a half-line."""
 
-import numba
 import numpy as np
 
-from farsa.interfaces import Neuron
+from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
 
@@ -17,6 +16,6 @@ class Gaussian(Neuron):
         return _activate_one
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return np.exp(-net * net)

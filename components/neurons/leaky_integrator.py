@@ -4,10 +4,9 @@ The time constant a is evolved per neuron; as in FARSA it is decoded from a para
 in [-5, 5] as |p| / 5, so a lies in [0, 1].
 """
 
-import numba
 import numpy as np
 
-from farsa.interfaces import Neuron
+from farsa.interfaces import Neuron, kernel_function
 from .logistic import logistic, logistic_one
 from farsa.registry import register
 
@@ -30,7 +29,7 @@ class LeakyIntegrator(Neuron):
         return _activate_one
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     alpha = min(abs(params[p, j, 0]) / PARAMETER_RANGE, 1.0)
     return alpha * previous + (1.0 - alpha) * logistic_one(net)

@@ -1,9 +1,8 @@
 """The logistic neuron of paper eq. 1: o = 1 / (1 + e^-net)."""
 
-import numba
 import numpy as np
 
-from farsa.interfaces import Neuron
+from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
 
@@ -12,12 +11,12 @@ def logistic(z: np.ndarray) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.clip(z, -60.0, 60.0)))
 
 
-@numba.njit(cache=True)
+@kernel_function
 def logistic_one(z):  # pragma: no cover - compiled
     return 1.0 / (1.0 + np.exp(-min(max(z, -60.0), 60.0)))
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return logistic_one(net)
 

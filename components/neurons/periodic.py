@@ -1,10 +1,9 @@
 """NNFw's periodic output function that stays in [0, 1] (its PseudoGaussFunction, phase 0,
 span 1, amplitude 1): o = (sin(2 pi (net + 1/4)) + 1) / 2, a peak at every integer net."""
 
-import numba
 import numpy as np
 
-from farsa.interfaces import Neuron
+from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
 
@@ -17,6 +16,6 @@ class Periodic(Neuron):
         return _activate_one
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return 0.5 * (np.sin(2.0 * np.pi * (net + 0.25)) + 1.0)

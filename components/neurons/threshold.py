@@ -1,8 +1,7 @@
 """The binary threshold neuron: 1 when the net input is positive, else 0."""
 
-import numba
 
-from farsa.interfaces import Neuron
+from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
 
@@ -15,6 +14,6 @@ class Threshold(Neuron):
         return _activate_one
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
     return 1.0 if net > 0.0 else 0.0

@@ -9,10 +9,9 @@ from __future__ import annotations
 import dataclasses
 from typing import List, Optional
 
-import numba
 import numpy as np
 
-from farsa.interfaces import DeviceConfig, Kernel, Sensor
+from farsa.interfaces import DeviceConfig, Kernel, Sensor, kernel_function
 from farsa.errors import FarsaError
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -79,7 +78,7 @@ class RelativePosition(Sensor):
                                      "high_m": (self.low + 1 / self.scale).round(4).tolist()}
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _read_one(b, site_xpos, out, args):  # pragma: no cover - compiled
     point, origin, base, low, scale = args
     for axis in range(3):

@@ -16,10 +16,9 @@ from typing import Any, Dict, List
 
 import mujoco
 import mujoco.batch
-import numba
 import numpy as np
 
-from farsa.interfaces import Kernel, Task, TaskConfig
+from farsa.interfaces import Kernel, Task, TaskConfig, kernel_function
 from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -280,7 +279,7 @@ class Reach(Task):
         }
 
 
-@numba.njit(cache=True)
+@kernel_function
 def _still_running_one(b, qpos, step, args):  # pragma: no cover - compiled
     settle_steps, settle_qpos, limit, still_for, previous = args
     if settle_steps <= 0:

@@ -292,18 +292,22 @@ class ReachGrasp(Task):
         drawn = np.unique(area)  # fewer trials than areas: only those drawn
         long_hold = "held_long" in details
         rates = {"success": "success_rate"} | ({"held_long": "held_long_rate"} if long_hold else {}) | {"lifted": "lifted_rate"}
-        by_area = []
+        by_area, palm_means = [], []
         for i in drawn:
             mine = area == i
             row = {"area": int(i), "trials": int(mine.sum())}
             row |= {f"{key.removesuffix('_rate')} %": round(100.0 * float(details[name][mine].mean()), 1)
                     for name, key in rates.items()}
-            row |= {f"palm {axis} cm": round(100.0 * float(np.nanmean(details[f"palm_{axis}"][mine])), 1) for axis in "xyz"}
+            palm = np.stack([details[f"palm_{axis}"][mine] for axis in "xyz"], axis=1)
+            palm = palm[np.isfinite(palm).all(axis=1)]  # an unstable trial has no palm to place
+            palm_means += [palm.mean(axis=0)] if len(palm) else []
+            row |= {f"palm {axis} cm": round(100.0 * float(palm[:, k].mean()), 1) if len(palm) else None
+                    for k, axis in enumerate("xyz")}
             row |= {f"{part} touch %": round(100.0 * float(details[f"touch_{part}"][mine].mean()), 1)
                     for part in ("fingers", "palm", "arm")}
             by_area.append(row)
-        palm_means = np.array([[details[f"palm_{axis}"][area == i].mean() for axis in "xyz"] for i in drawn])
-        spread = float(np.max(np.linalg.norm(palm_means[:, None] - palm_means[None], axis=2))) if len(drawn) > 1 else 0.0
+        palm_means = np.array(palm_means).reshape(-1, 3)
+        spread = float(np.max(np.linalg.norm(palm_means[:, None] - palm_means[None], axis=2))) if len(palm_means) > 1 else 0.0
         return {
             "trials": int(count),
             "success_rate": float(details["success"].mean()),

@@ -67,7 +67,7 @@ def areas_figure(runs, path):
         row[0].legend(fontsize=8)
         centres = np.asarray(r.config.task.areas, dtype=float)
         row[1].scatter(100 * centres[:, 1], 100 * centres[:, 0], marker="s", s=80, c="lightgray", label="area centre")
-        ends = np.array([[a["palm y cm"], a["palm x cm"]] for a in by_area])
+        ends = np.array([[a["palm y cm"], a["palm x cm"]] for a in by_area], dtype=float)  # None (all unstable): NaN, not drawn
         row[1].scatter(ends[:, 0], ends[:, 1], c=x, cmap="viridis", label="palm's mean end")
         for a, (y, xx) in zip(by_area, ends):
             row[1].annotate(str(a["area"]), (y, xx), textcoords="offset points", xytext=(4, 4))
