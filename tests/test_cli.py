@@ -53,6 +53,8 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
         ("+task=reach_grasp task.ball_radius=0", "task.ball_radius must be > 0 and <= 1, got 0"),
         ("+task=reach_grasp task.table_centre=[-0.36]", "task.table_centre must be 2 values, each >= -10 and <= 10, got 1 values"),
         ("+task=reach_grasp task.ball_radius=nan", "task.ball_radius must be > 0 and <= 1, got nan"),
+        ("+task=reach_grasp task.arm_body=r_sholder_1",
+         "task.arm_body=r_sholder_1: the robot has no such body (did you mean 'r_shoulder_1'?)"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, override, message):

@@ -5,7 +5,7 @@ again for its 50 ms steps and lost-ball trials (issue 13), the reach ones for th
 joint limits in place of Table 1's extremes (issue 13; with those extremes given as
 task.joint_ranges, the old figures hold to the last digit), the grasp ones again for the
 hand's friction at priority, the ball's and the table's at 1.0 and the forearm's hull (issue
-24, the pinch), and the grasp and assembly ones for MuJoCo 4.2 (its contacts and rays differ from
+24, the pinch, then its braced ball and touch of the body added), and the grasp and assembly ones for MuJoCo 4.2 (its contacts and rays differ from
 4.1's in the last bits; pyproject.toml pins the release): a change that alters what any shipped
 example computes, by one trial or one bit of physics, fails here.
 Regenerate only for a change meant to alter results: python tests/test_golden_fitness.py

@@ -181,7 +181,8 @@ def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
 def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_experiment):
     task = grasp_experiment.task
     success = np.array([1, 0, 0, 1, 1, 0], float)  # trial i is in area i % 4
-    others = list(COMPONENTS) + ["lifted", "palm_x", "palm_y", "palm_z", "touch_fingers", "touch_palm", "touch_arm"]
+    others = list(COMPONENTS) + ["lifted", "braced", "palm_x", "palm_y", "palm_z", "touch_fingers", "touch_palm", "touch_arm",
+                                 "touch_body"]
     details = {"success": success} | {k: np.zeros(6) for k in others}
     assert task.report(details)["success_percent_by_area"] == {"area_0": 100.0, "area_1": 0.0, "area_2": 0.0, "area_3": 100.0}
     few = {k: v[:2] for k, v in details.items()}
@@ -223,6 +224,24 @@ def test_the_pinch_genome_holds_no_ball_on_the_fixed_model(model, holds):
         assert details["success"][0, near].all() and (details["touch_arm"][0, near] == 1).all()
     else:
         assert not details["success"][0].any() and (details["o_z"][0] < -0.1).all()
+
+
+BRACED = json.loads((pathlib.Path(__file__).parent / "data" / "braced_genome.json").read_text())
+
+
+def test_a_ball_pressed_against_the_robots_hips_is_braced_not_held():
+    """The pilot's seed 4 at generation 150 presses area 0's balls against the iCub's root link with the
+    palm: up and in the hand 5 s after the table went, but braced, so no success of any kind; its real
+    grasps in area 1 still count."""
+    experiment = farsa.compile(farsa.compose(["+experiment=icub_reach_grasp"]))
+    balls = np.array(BRACED["braced_balls"] + BRACED["held_balls"])
+    trials = {"ball": balls, "hold_steps": np.full(len(balls), 100)}
+    _, _, details = experiment.evaluate(np.asarray(BRACED["genome"])[None], trials)
+    braced = np.arange(len(balls)) < len(BRACED["braced_balls"])
+    assert (details["braced"][0, braced] == 1).all()  # what the old rule counted as held: up, palm or fingers on it
+    for rate in ("success", "held_long", "lifted"):
+        assert not details[rate][0, braced].any(), rate
+    assert (details["held_long"][0, ~braced] == 1).all() and not details["braced"][0, ~braced].any()
 
 
 def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():

@@ -19,7 +19,9 @@ does not count. The trial count follows the paper's curriculum.
 The post-evaluation keeps the table away for `long_hold_steps` (5 s) and reports, beside
 the paper's success (held after its 10 steps), the ball still held at the end of the long
 hold and the ball lifted above its start; by area, where the palm ended and what the ball
-touched (fingers, palm, arm), so an area-blind sweep or a pocket that is not a grasp shows.
+touched (fingers, palm, arm, body), so an area-blind sweep or a pocket that is not a grasp shows.
+A ball that the hand presses against the robot's own body (its trunk, its hips: anything
+outside `arm_body`'s subtree) is braced, not held: it counts in none of the three rates.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import mujoco
 import numpy as np
 
 from farsa.interfaces import Task, TaskConfig
-from farsa.errors import FarsaError
+from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -66,6 +68,7 @@ class ReachGraspConfig(TaskConfig):
     area_side: float = ranged(0.04, ge=0, le=10)
     hand_site: str = "r_palm"
     palm_geom: str = "r_palm_geom"
+    arm_body: str = "r_shoulder_1"  # the grasping arm's root: a ball that touches anything else of the robot is braced, not held
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = ranged(0.05, gt=0, le=10)  # m: a held ball has fallen less than this after the table went
     # a ball is lost (its trial ends early) once this far below its start (off the table: G and
@@ -127,6 +130,13 @@ class ReachGrasp(Task):
 
     def build_spec(self, spec: mujoco.MjSpec, qualified) -> None:
         """Contact sensors between the hand's parts and the ball (dm_control's MJCF has none)."""
+        named = [("palm_geom", self.cfg.palm_geom, spec.geom, spec.geoms), ("arm_body", self.cfg.arm_body, spec.body, spec.bodies)]
+        named += [(f"digits.{digit}", body, spec.body, spec.bodies) for digit, body in self.cfg.digits.items()]
+        for key, name, find, every in named:
+            if find(qualified(name)) is None:
+                robot = [part.name.split("/")[-1] for part in every if part.name.startswith(qualified(""))]
+                raise FarsaError(f"task.{key}={name}: the robot has no such {'geom' if find == spec.geom else 'body'}"
+                                 f"{closest(name, robot)}")
         found = [1, 0, 1]  # data "found", no reduction, one slot: the number of contacts
         spec.add_sensor(name="ball_palm_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
                         objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=qualified(self.cfg.palm_geom),
@@ -141,6 +151,9 @@ class ReachGrasp(Task):
         spec.add_sensor(name="ball_table_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
                         objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="table",
                         reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
+        spec.add_sensor(name="ball_arm_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,  # the whole arm, hand included
+                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=qualified(self.cfg.arm_body),
+                        reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
 
     def bind(self, world) -> None:
         model = world.model
@@ -152,6 +165,7 @@ class ReachGrasp(Task):
         self.palm_adr = model.sensor("ball_palm_contact").adr[0]
         self.digit_adr = np.array([model.sensor(f"ball_{d}_contact").adr[0] for d in self.cfg.digits])
         self.any_adr, self.table_adr = model.sensor("ball_any_contact").adr[0], model.sensor("ball_table_contact").adr[0]
+        self.arm_adr = model.sensor("ball_arm_contact").adr[0]
         self.extension = world.reading("hand_extension", "task reach_grasp (finger extension, eqs. 6-7)",
                                        ": add a hand_flexion actuator")
 
@@ -217,13 +231,18 @@ class ReachGrasp(Task):
             self.paper_test = self._ball_state(sim)
 
     def _ball_state(self, sim) -> tuple[np.ndarray, dict]:
-        """The ball's fall since its start (m), and which parts touch it: fingers, palm, arm."""
+        """The ball's fall since its start (m), and which parts touch it: fingers, palm, the rest of the
+        arm, and the robot's body outside the arm (or anything else but the table)."""
         sensordata = sim.field("sensordata")
         fingers = (sensordata[:, self.digit_adr] > 0).any(axis=1)
         palm = sensordata[:, self.palm_adr] > 0
-        arm = sensordata[:, self.any_adr] - sensordata[:, self.table_adr] - sensordata[:, self.palm_adr] \
-            - sensordata[:, self.digit_adr].sum(axis=1) > 0
-        return sim.site_xpos[:, self.ball_site, 2] - self.start_z, {"fingers": fingers, "palm": palm, "arm": arm}
+        arm = sensordata[:, self.arm_adr] - sensordata[:, self.palm_adr] - sensordata[:, self.digit_adr].sum(axis=1) > 0
+        body = sensordata[:, self.any_adr] - sensordata[:, self.table_adr] - sensordata[:, self.arm_adr] > 0
+        return sim.site_xpos[:, self.ball_site, 2] - self.start_z, {"fingers": fingers, "palm": palm, "arm": arm, "body": body}
+
+    def _held(self, o_z, touched) -> np.ndarray:
+        """Up (fallen less than success_drop), touched by the hand, not braced against the body, not lost."""
+        return (o_z > -self.cfg.success_drop) & (touched["fingers"] | touched["palm"]) & ~touched["body"] & ~self.lost
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """The trials whose ball is not lost; a lost one is frozen where it was lost."""
@@ -242,7 +261,7 @@ class ReachGrasp(Task):
             components[term] = np.where(self.lost, 0.0, components[term])
         fitness = 0.3 * components["D"] + 0.2 * components["T"] + 0.2 * components["O"] * components["C"] \
             + 0.3 * components["Q"] + components["G"]
-        held = (o_z > -self.cfg.success_drop) & (touched["fingers"] | touched["palm"]) & ~self.lost
+        held = self._held(o_z, touched)
         palm = self.palm_end
         details = components | {"success": held.astype(float), "lifted": (held & (o_z > 0)).astype(float),
                                 "lost": self.lost.astype(float), "palm_x": palm[:, 0], "palm_y": palm[:, 1],
@@ -250,8 +269,10 @@ class ReachGrasp(Task):
             | {f"touch_{part}": (self.touched_end or touched)[part].astype(float) for part in touched}
         if self.long_hold_extra:  # these trials had the long hold: read it now
             long_z, long_touched = self._ball_state(sim)
-            details["held_long"] = ((long_z > -self.cfg.success_drop) & (long_touched["fingers"] | long_touched["palm"])
-                                    & ~self.lost).astype(float)
+            details["held_long"] = self._held(long_z, long_touched).astype(float)
+        last_z, last_touched = self._ball_state(sim)  # at the trial's end: up and in the hand, but braced
+        details["braced"] = ((last_z > -self.cfg.success_drop) & (last_touched["fingers"] | last_touched["palm"])
+                             & last_touched["body"] & ~self.lost).astype(float)
         return fitness, details
 
     # -- curriculum ---------------------------------------------------------------------
@@ -304,7 +325,8 @@ class ReachGrasp(Task):
             row |= {f"palm {axis} cm": round(100.0 * float(palm[:, k].mean()), 1) if len(palm) else None
                     for k, axis in enumerate("xyz")}
             row |= {f"{part} touch %": round(100.0 * float(details[f"touch_{part}"][mine].mean()), 1)
-                    for part in ("fingers", "palm", "arm")}
+                    for part in ("fingers", "palm", "arm", "body")}
+            row["braced %"] = round(100.0 * float(details["braced"][mine].mean()), 1)
             by_area.append(row)
         palm_means = np.array(palm_means).reshape(-1, 3)
         spread = float(np.max(np.linalg.norm(palm_means[:, None] - palm_means[None], axis=2))) if len(palm_means) > 1 else 0.0

@@ -75,8 +75,9 @@ def areas_figure(runs, path):
                    title=f"palm ends (spread {r.post_evaluation['palm_spread_cm']:.1f} cm)")
         row[1].set_aspect("equal", adjustable="datalim")
         row[1].legend(fontsize=8)
-        for j, part in enumerate(("fingers", "palm", "arm")):
-            row[2].bar(x + (j - 1) * 0.27, [a[f"{part} touch %"] for a in by_area], width=0.27, label=part)
+        parts = [part for part in ("fingers", "palm", "arm", "body") if f"{part} touch %" in by_area[0]]  # older logs: no body
+        for j, part in enumerate(parts):
+            row[2].bar(x + (j - (len(parts) - 1) / 2) * 0.2, [a[f"{part} touch %"] for a in by_area], width=0.2, label=part)
         row[2].set(xlabel="area", ylabel="% of trials touching", ylim=(0, 100), xticks=x, title="what touched the ball as the table went")
         row[2].legend(fontsize=8)
     return save(fig, path)
