@@ -45,8 +45,11 @@ class ComponentConfig:
 
 
 # how a kernel's function is compiled: inlined where an engine's loop calls it, since a call copies
-# its argument tuple and hides the caller's arrays from the compiler (1.1x the reach's trial loop)
-kernel_function = numba.njit(cache=True, inline="always")
+# its argument tuple and hides the caller's arrays from the compiler (1.1x the reach's trial loop);
+# numpy's error model, since Python's checks every division for a zero to raise on (1.3x): a zero
+# divisor gives inf or NaN, and a NaN command ends its trial as unstable
+KERNEL_OPTIONS = {"inline": "always", "error_model": "numpy"}
+kernel_function = numba.njit(cache=True, **KERNEL_OPTIONS)
 
 
 @dataclasses.dataclass(frozen=True)

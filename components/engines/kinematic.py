@@ -29,7 +29,7 @@ import numba
 import numpy as np
 
 from farsa.errors import FarsaError
-from farsa.interfaces import ComponentConfig, Engine, kernel_function
+from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Engine, kernel_function
 from farsa.registry import register
 
 from ._batch import ArraySimulation, numba_threads, running
@@ -174,7 +174,7 @@ def _trial_loop(sense, think, act, goes_on):
     (a few seconds; not cacheable, since the kernels are its constants); it holds no GIL, so threads
     run it on interleaved simulations."""
 
-    @numba.njit(nogil=True)
+    @numba.njit(nogil=True, error_model=KERNEL_OPTIONS["error_model"])
     def run(first, stride, steps, qpos, qvel, ctrl, mocap_pos, site_xpos, failed, servo_qpos, servo_dof, control_dt, paths,
             folded, inputs, outputs, sense_args, think_args, act_args, task_args, steps_run):  # pragma: no cover - compiled
         for b in range(first, qpos.shape[0], stride):

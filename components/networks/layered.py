@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from farsa import registry
-from farsa.interfaces import ComponentConfig, Kernel, Network
+from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Kernel, Network
 from farsa.errors import FarsaError, closest, require
 from ..neurons.logistic import logistic, logistic_one
 from . import _hebbian as hebbian
@@ -341,7 +341,7 @@ def _step_kernel(activate, inputs: int, hidden_size: int, outputs: int):
     """Layered.step for one row b, with this hidden neuron and these layer sizes (one compiled
     function each: constant sizes let the compiler unroll the sums, measured 1.1x the network)."""
 
-    @numba.njit(inline="always")  # as kernel_function, uncached: one per neuron and sizes
+    @numba.njit(**KERNEL_OPTIONS)  # as kernel_function, uncached: one per neuron and sizes
     def step(b, x, out, args):  # pragma: no cover - compiled
         copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
         p = b // copies
