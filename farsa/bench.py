@@ -30,7 +30,7 @@ import numpy as np
 from . import checkpoint
 from . import compile as compile_experiment
 from . import compose
-from .errors import FarsaError
+from .errors import FarsaError, closest
 from .progress import duration
 
 PAPER_REACH_SIM_S = 5000 * 40 * 400 * 17.5  # generations x individuals x trials x seconds
@@ -151,10 +151,12 @@ CASES = {
 }
 
 
-def run(quick: bool) -> list[dict]:
+def run(quick: bool, only: list[str] | None = None) -> list[dict]:
     cores = os.cpu_count() or 1
     rows = []
     for case, (overrides, individuals) in CASES.items():
+        if only and case not in only:
+            continue
         if case.endswith("+evolved") and not (EVOLVED_REACH / "checkpoint.npz").exists():
             print(f"{case:<38} skipped: no snapshot at {EVOLVED_REACH} (run from a checkout)", flush=True)
             continue
@@ -365,7 +367,13 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="small batches and short trials: a few minutes")
     parser.add_argument("--out", help="write the rows as JSON to this file")
     parser.add_argument("--compare", metavar="OLD.json", help="print each row's rate against this earlier --out file")
+    parser.add_argument("--only", metavar="CASE,...", help="only these rows (names as printed), without the grasp, Ray and GPU extras")
     args = parser.parse_args(argv)
+    only = [case.strip() for case in args.only.split(",")] if args.only else None
+    for case in only or []:
+        if case not in CASES:
+            print(f"farsa.bench: error: --only {case}: no such row{closest(case, CASES)}; the rows: {', '.join(CASES)}", file=sys.stderr)
+            return 2
     if args.compare:
         try:
             compare([], args.compare)  # an unreadable file is refused before minutes of measuring
@@ -374,7 +382,10 @@ def main(argv=None) -> int:
             return 2
     print(f"{'case':<38}{'batch':>7}{'threads':>8}{'x_real_time':>14}{'ratio_vs_raw':>14}{'ratio_vs_loop':>15}"
           f"{'ratio_vs_replay':>16}")
-    rows = run(args.quick)
+    rows = run(args.quick, only)
+    if only:
+        print("\n".join(comparisons(rows) + budget(rows) + (compare(rows, args.compare) if args.compare else [])))
+        return _write(rows, args.out)
     print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")
     for threads in [os.cpu_count() or 1] if args.quick else sorted({1, os.cpu_count() or 1}):
         contact = grasp_contact_rate(threads)
@@ -400,10 +411,14 @@ def main(argv=None) -> int:
         print('  skipped: needs a CUDA GPU and pip install -e ".[gpu]"')
     rows += warp_rows
     print("\n".join(comparisons(rows) + budget(rows) + (compare(rows, args.compare) if args.compare else [])))
-    if args.out:
-        with open(args.out, "w") as stream:
+    return _write(rows, args.out)
+
+
+def _write(rows: list[dict], out: str | None) -> int:
+    if out:
+        with open(out, "w") as stream:
             json.dump(rows, stream, indent=1)
-        print(f"wrote {args.out}")
+        print(f"wrote {out}")
     return 0
 
 

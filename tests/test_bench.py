@@ -81,3 +81,16 @@ def test_compare_refuses_an_unreadable_file_before_measuring(tmp_path):
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert result.stderr.count("\n") == 1 and str(broken) in result.stderr
 
+
+
+def test_only_runs_the_named_rows_and_a_wrong_name_is_one_line(tmp_path):
+    wrong = subprocess.run([sys.executable, "-m", "farsa.bench", "--only", "aggregation-kinematic"], capture_output=True, text=True,
+                           timeout=120)
+    assert wrong.returncode == 2 and wrong.stderr.count("\n") == 1, wrong.stderr
+    assert "no such row (did you mean 'aggregation-kinematic2d'?)" in wrong.stderr
+    out = tmp_path / "bench.json"
+    result = subprocess.run([sys.executable, "-m", "farsa.bench", "--quick", "--only", "aggregation-kinematic2d", "--out", str(out)],
+                            capture_output=True, text=True, timeout=900)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert {row["case"] for row in json.loads(out.read_text())} == {"aggregation-kinematic2d"}
+    assert "physics while 40 hands" not in result.stdout  # the grasp, Ray and GPU extras are not run
