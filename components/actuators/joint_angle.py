@@ -28,13 +28,17 @@ class JointAngleConfig(JointServoConfig):
 class JointAngle(JointServo):
     Config = JointAngleConfig
 
+    def bind(self, world) -> None:
+        super().bind(world)
+        self.gain = float(self.cfg.gain)  # read every step: a config lookup costs more than the arithmetic
+
     def write(self, sim, command) -> None:
         desired = self.low + command * (self.high - self.low)
-        speed = self.cfg.gain * (desired - self.target) * self.control_dt / self.max_step
+        speed = self.gain * (desired - self.target) * self.control_dt / self.max_step
         self.apply(sim, np.clip(speed, -1.0, 1.0))
 
     def kernel(self):
-        return self.servo_kernel(_write_one, self.cfg.gain, self.control_dt)
+        return self.servo_kernel(_write_one, self.gain, self.control_dt)
 
 
 @kernel_function

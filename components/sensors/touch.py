@@ -35,6 +35,7 @@ class Touch(PerSite, Sensor):
     def bind(self, world) -> None:
         model = world.model
         self.adr = np.array([model.sensor(world.qualified(f"touch_{s}")).adr[0] for s in self.cfg.sites])
+        self.threshold = float(self.cfg.threshold)  # read every step: a config lookup costs more than the comparison
 
     def read(self, sim, out) -> None:
-        np.greater(sim.field("sensordata")[:, self.adr], self.cfg.threshold, out=out)
+        np.greater(sim.field("sensordata")[:, self.adr], self.threshold, out=out)

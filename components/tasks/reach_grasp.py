@@ -94,6 +94,9 @@ class ReachGrasp(Task):
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
         self.long_hold_extra = 0  # steps beyond the paper's hold in the trials being run (the post-evaluation's)
+        # read every step (a config lookup costs more than the test): the hold, and when a ball is lost
+        self.hold_steps, self.end_lost_trials = cfg.hold_steps, cfg.end_lost_trials
+        self.lost_drop, self.lost_beyond, self.area_half_side = cfg.lost_drop, cfg.lost_beyond, cfg.area_side / 2
         self.areas = np.asarray(cfg.areas, dtype=float)
 
     @property
@@ -227,7 +230,7 @@ class ReachGrasp(Task):
             self.palm_end = sim.site_xpos[:, self.hand_site].copy()
             self.touched_end = self._ball_state(sim)[1]
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
-        if step == self.steps + self.cfg.hold_steps - 1:
+        if step == self.steps + self.hold_steps - 1:
             self.paper_test = self._ball_state(sim)
 
     def _ball_state(self, sim) -> tuple[np.ndarray, dict]:
@@ -246,11 +249,11 @@ class ReachGrasp(Task):
 
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """The trials whose ball is not lost; a lost one is frozen where it was lost."""
-        if self.cfg.end_lost_trials and step < self.steps - 1:  # once the table is gone, a fall is the test
+        if self.end_lost_trials and step < self.steps - 1:  # once the table is gone, a fall is the test
             ball = sim.site_xpos[:, self.ball_site]
-            beyond = np.abs(ball[:, None, :2] - self.areas) - self.cfg.area_side / 2  # per area, per axis, how far out
-            out_of_reach = np.linalg.norm(np.maximum(beyond, 0.0), axis=2).min(axis=1) > self.cfg.lost_beyond
-            self.lost |= (ball[:, 2] < self.start_z - self.cfg.lost_drop) | out_of_reach
+            beyond = np.abs(ball[:, None, :2] - self.areas) - self.area_half_side  # per area, per axis, how far out
+            out_of_reach = np.linalg.norm(np.maximum(beyond, 0.0), axis=2).min(axis=1) > self.lost_beyond
+            self.lost |= (ball[:, 2] < self.start_z - self.lost_drop) | out_of_reach
         return np.flatnonzero(~self.lost) if self.lost.any() else None
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
