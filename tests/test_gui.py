@@ -438,3 +438,17 @@ def network_view_names(bench) -> list[str]:
     from farsa.gui import network_view
 
     return list(network_view.neuron_names(bench.network).values())
+
+
+def test_the_events_name_a_braced_ball_only_from_the_verdict_step():
+    from types import SimpleNamespace
+
+    from farsa.gui.app import trial_events
+
+    def frame(step, **terms):
+        return SimpleNamespace(step=step, contacts=[], mocap_pos=np.zeros((2, 3)), terms={"lost": 0.0} | terms)
+
+    verdict = 309
+    assert trial_events(frame(300, braced=0.0), frame(301, braced=1.0), set(), verdict) == []  # were it to end here
+    assert trial_events(frame(verdict - 1, braced=1.0), frame(verdict, braced=1.0), set(), verdict) == [f"step {verdict + 1}: braced"]
+    assert trial_events(frame(verdict, braced=1.0), frame(verdict + 1, braced=1.0), set(), verdict) == []  # once

@@ -367,8 +367,8 @@ CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; ov
 def trial_events(previous, frame, robot: set[str], verdict_step: int = 0) -> list[str]:
     """What happened at this step, against the one before: the robot's first touch of each body, a prop the
     task moved (the grasp's table taken away), a term that switched on (the ball lost; from the task's
-    verdict step on, the trial a success or the ball lifted: before it they only say what an end there
-    would give, a ball resting on the table under a finger "held")."""
+    verdict step on, the trial a success, the ball lifted or braced against the robot's body: before it
+    they only say what an end there would give, a ball resting on the table under a finger "held")."""
     if previous is None:
         return []
     found, step = [], frame.step + 1
@@ -380,7 +380,7 @@ def trial_events(previous, frame, robot: set[str], verdict_step: int = 0) -> lis
         found.append(f"step {step}: the hand touches the {body}")
     if previous.mocap_pos.shape == frame.mocap_pos.shape and np.abs(frame.mocap_pos - previous.mocap_pos).max(initial=0) > 0.05:
         found.append(f"step {step}: the task moves a prop (the table goes, or a new target)")
-    for term in ("lost", "success", "lifted"):
+    for term in ("lost", "success", "lifted", "braced"):  # braced: in the hand but pressed on the robot's body
         decided = term == "lost" or frame.step >= verdict_step
         before = previous.terms.get(term, 0.0) if previous.step >= verdict_step or term == "lost" else 0.0
         if decided and frame.terms.get(term, 0.0) > 0.5 >= before:
