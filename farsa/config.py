@@ -6,6 +6,8 @@ import dataclasses
 import difflib
 
 import importlib.resources
+import inspect
+import typing
 from typing import Iterable
 
 from hydra import compose as hydra_compose
@@ -232,9 +234,50 @@ def resolved_yaml(cfg: DictConfig) -> str:
     return OmegaConf.to_yaml(plain)
 
 
+def schema_help(cls, prefix: str = "") -> dict[str, str]:
+    """Each field's help from its dataclass's source (and its bases' and nested dataclasses'): the
+    comment beside the field, or else the comment lines just above it."""
+    found: dict[str, str] = {}
+    for base in reversed(cls.__mro__):
+        if not dataclasses.is_dataclass(base):
+            continue
+        try:
+            lines = inspect.getsource(base).splitlines()
+        except (OSError, TypeError):  # no source (a frozen build): no help from it
+            continue
+        names, above, in_block = {f.name for f in dataclasses.fields(base)}, [], False
+        for line in lines[1:]:
+            text = line.strip()
+            if text.startswith("#"):  # a comment block: the help of the fields under it, up to a blank line
+                above = (above if in_block else []) + [text.lstrip("#").strip()]
+                in_block = True
+                continue
+            in_block = False
+            if not text:
+                above = []
+                continue
+            name = text.split(":", 1)[0].strip()
+            code, _, beside = text.partition("  #")
+            if ":" in code and name in names and (beside.strip() or above):
+                found[prefix + name] = beside.strip() or " ".join(above)
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if dataclasses.is_dataclass(hints.get(f.name)):
+            found |= schema_help(hints[f.name], f"{prefix}{f.name}.")
+    return found
+
+
 def key_help(cfg) -> dict[str, str]:
-    """Each key's help, from the comment beside it in the shipped YAML: {"task.trial_steps": "15 s of ..."},
-    for the top-level config and the options `cfg` chose (cfg.robot.name, cfg.task.name, ...)."""
+    """Each key's help: the comment beside it in the shipped YAML ({"task.trial_steps": "15 s of ..."}),
+    else its schema's (the component's Config dataclass), for the top-level config and the options
+    `cfg` chose (cfg.robot.name, cfg.task.name, ...)."""
+    found = schema_help(schema.FarsaConfig)
+    for group, kind in schema.GROUP_KINDS.items():
+        name = (cfg.get(group) or {}).get("name")
+        try:
+            found |= schema_help(registry.lookup(kind, name).Config, f"{group}.") if name else {}
+        except FarsaError:  # an unknown component: its error comes from the compiler
+            pass
     root = importlib.resources.files(CONFIG_MODULE)
     sources = [("", root / f"{CONFIG_NAME}.yaml")]
     robot, task = (cfg.get("robot") or {}).get("name"), (cfg.get("task") or {}).get("name")
@@ -244,7 +287,6 @@ def key_help(cfg) -> dict[str, str]:
         name = (cfg.get(group) or {}).get("name")
         if name and (root / group / f"{name}.yaml").is_file():
             sources.append((f"{group}.", root / group / f"{name}.yaml"))
-    found = {}
     for prefix, path in sources:
         stack: list[tuple[int, str]] = []  # (indent, key) of the mappings around a line
         for line in path.read_text().splitlines():

@@ -41,7 +41,7 @@ from .ranges import ranged
 
 @dataclasses.dataclass
 class ComponentConfig:
-    name: str = "???"
+    name: str = "???"  # which registered component (python -m farsa.registry lists them)
 
 
 # how a kernel's function is compiled: inlined where an engine's loop calls it, since a call copies
@@ -162,7 +162,7 @@ class WorldPart(Component):
 
 @dataclasses.dataclass
 class RobotConfig(ComponentConfig):
-    base_pos: List[float] = ranged(factory=lambda: [0.0, 0.0, 0.0], length=3)
+    base_pos: List[float] = ranged(factory=lambda: [0.0, 0.0, 0.0], length=3)  # where the robot stands in the world, m
     # start posture in degrees; a joint not listed starts (and, if undriven, stays) at 0
     posture: Dict[str, float] = ranged(factory=dict, ge=-360, le=360)
 
@@ -451,7 +451,7 @@ class Network(Component, abc.ABC):
 
 @dataclasses.dataclass
 class TaskConfig(ComponentConfig):
-    control_hz: float = ranged(25.0, gt=0, le=10000)
+    control_hz: float = ranged(25.0, gt=0, le=10000)  # control steps a second: sensors, network and motors once each
     # start posture (degrees) the task wants, over the robot's own
     posture: Dict[str, float] = ranged(factory=dict, ge=-360, le=360)
 
@@ -551,7 +551,7 @@ class Task(WorldPart, abc.ABC):
 
 @dataclasses.dataclass
 class AlgorithmConfig(ComponentConfig):
-    generations: int = ranged(1000, ge=1, le=10**8)
+    generations: int = ranged(1000, ge=1, le=10**8)  # how many generations a run evolves
     weight_range: float = ranged(5.0, gt=0, le=1e6)  # parameters lie in [-weight_range, weight_range]
 
 

@@ -58,7 +58,7 @@ class SelectionConfig:
 
 @dataclasses.dataclass
 class FarsaConfig:
-    seed: int = ranged(1, ge=0, le=2**32 - 1)
+    seed: int = ranged(1, ge=0, le=2**32 - 1)  # the run's random seed: the same seed, config and code give the same run
     action: str = "evolve"  # evolve | compile | test
     resume: bool = False
     test: TestConfig = dataclasses.field(default_factory=TestConfig)

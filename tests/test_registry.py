@@ -1,11 +1,13 @@
 """The registry: every component is usable, and plugins come in through entry points."""
 
+import pathlib
 import subprocess
 import sys
 import textwrap
 
 import pytest
 
+import farsa
 from farsa import registry
 from farsa.errors import UnknownComponentError
 
@@ -62,3 +64,24 @@ def test_python_m_farsa_registry_lists_every_component_by_kind():
         for name in registry.available(kind):
             assert f"  {name} " in out, (kind, name)
     assert "winner_take_all" in out and "openai_es" in out and "rbf" in out
+
+
+@pytest.mark.parametrize("preset", sorted(p.stem for p in (pathlib.Path(__file__).parents[1] / "conf" / "experiment").glob("*.yaml")))
+def test_every_key_of_a_shipped_experiment_has_help(preset):
+    """The workbench's config panel and the docs show each key's help: the shipped YAML's comment,
+    else its schema field's (a comment beside it or a block above it), else a parent's."""
+    from omegaconf import OmegaConf
+
+    from farsa.config import key_help
+
+    cfg = farsa.compose([f"+experiment={preset}"])
+    helps = key_help(cfg)
+
+    def keys(node, prefix=""):
+        if isinstance(node, dict):
+            return [key for name, value in node.items() for key in keys(value, f"{prefix}{name}.")]
+        return [prefix[:-1]]
+
+    missing = [k for k in keys(OmegaConf.to_container(cfg)) if k not in helps and not any(k.startswith(h + ".") for h in helps)]
+    assert not missing, f"{preset}: no help for {missing}"
+    assert helps["task.control_hz"].startswith("control steps a second")  # from the schema (TaskConfig)

@@ -35,12 +35,12 @@ from farsa.ranges import ranged
 @dataclasses.dataclass
 class SteadyStateConfig(AlgorithmConfig):
     name: str = "steady_state"
-    generations: int = ranged(5000, ge=1, le=10**8)
-    parents: int = ranged(20, ge=1, le=10000)
+    generations: int = ranged(5000, ge=1, le=10**8)  # how many generations a run evolves
+    parents: int = ranged(20, ge=1, le=10000)  # kept each generation, each making one offspring
     mutation_rate: float = ranged(0.05, ge=0, le=1)  # per bit, once the schedule has decayed to it
     initial_mutation_rate: float = ranged(0.5, ge=0, le=1)  # FARSA's: the first generation flips half the bits
     mutation_decay: float = ranged(0.01, ge=0, le=1)  # per generation: 0.05 from generation 45
-    average_parent_fitness: bool = True
+    average_parent_fitness: bool = True  # a parent's fitness: the mean of all its evaluations (Evoga's default); false: its last
 
 
 @register("algorithm", "steady_state")

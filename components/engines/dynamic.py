@@ -38,9 +38,9 @@ class DynamicEngineConfig(ComponentConfig):
     timestep: float = ranged(0.005, gt=0, le=1)  # s; 5 ms is stable for the iCub servos and the grasp contacts
     substeps: Optional[int] = ranged(None, ge=1, le=100000)  # physics steps per control step; set, it gives the timestep (control period / substeps)
     threads: int = ranged(0, ge=0, le=1024)  # 0: every core
-    integrator: str = "implicitfast"
-    cone: str = "elliptic"
-    impratio: float = ranged(10.0, gt=0, le=1e6)
+    integrator: str = "implicitfast"  # MuJoCo's option.integrator: euler | implicit | implicitfast | rk4
+    cone: str = "elliptic"  # MuJoCo's friction cone: elliptic | pyramidal
+    impratio: float = ranged(10.0, gt=0, le=1e6)  # MuJoCo's frictional-to-normal impedance ratio (elliptic cones): higher, less slip
     persistent: bool = True  # one MjData per simulation: no second position stage a step, more memory
 
 

@@ -42,7 +42,7 @@ class CircuitConfig:
 @dataclasses.dataclass
 class LayeredConfig(ComponentConfig):
     name: str = "layered"
-    hidden: int = ranged(4, ge=0, le=10000)
+    hidden: int = ranged(4, ge=0, le=10000)  # hidden neurons; 0: sensors drive the motors directly
     neuron: str = "logistic"  # the hidden neurons' type, from the neuron registry
     motor_neuron: str = "logistic"  # the evolved motors' type (a circuit's motors stay logistic)
     # Evonet's connection options: hidden -> hidden and motor -> motor from the previous step,

@@ -24,19 +24,19 @@ from farsa.ranges import ranged
 @dataclasses.dataclass
 class ArenaTaskConfig(TaskConfig):
     control_hz: float = ranged(10.0, gt=0, le=10000)
-    duration_s: float = ranged(30.0, gt=0, le=86400)
-    trials: int = ranged(8, ge=1, le=100000)
-    post_evaluation_trials: int = ranged(20, ge=1, le=100000)
+    duration_s: float = ranged(30.0, gt=0, le=86400)  # a trial's length, s
+    trials: int = ranged(8, ge=1, le=100000)  # trials per individual, each from a new random start
+    post_evaluation_trials: int = ranged(20, ge=1, le=100000)  # starts of the final test (a fixed seed: the same for every run)
     robots: int = ranged(1, ge=1, le=64)  # robots per world, each with the same network (clones of one genome)
     heterogeneous: bool = False  # true: each robot of a world has its own network (the genome holds N)
     lamps: List[List[float]] = ranged(factory=list, rows=3)  # [x, y, z] of each lamp (light sensors)
     arena_side: float = ranged(0.6, gt=0, le=100)  # m, inside the walls
-    wall_height: float = ranged(0.05, gt=0, le=10)
-    wall_thickness: float = ranged(0.01, gt=0, le=10)
+    wall_height: float = ranged(0.05, gt=0, le=10)  # m, the walls' and the props'
+    wall_thickness: float = ranged(0.01, gt=0, le=10)  # m
     collision_margin: float = ranged(0.002, ge=0, le=1)  # m: closer than this to a wall or prop counts as a collision
     start_clearance: float = ranged(0.1, ge=0, le=100)  # m at least between bodies at a trial's start (none starts at its goal)
-    sensors: List[Any] = dataclasses.field(default_factory=list)
-    actuators: List[Any] = dataclasses.field(default_factory=list)
+    sensors: List[Any] = dataclasses.field(default_factory=list)  # the devices, in the network's input order
+    actuators: List[Any] = dataclasses.field(default_factory=list)  # and in its output order
 
 
 class ArenaTask(Task):

@@ -26,7 +26,7 @@ from farsa.ranges import ranged
 class AggregationConfig(ArenaTaskConfig):
     name: str = "aggregation"
     robots: int = ranged(4, ge=2, le=64)  # aggregation is collective
-    scored_fraction: float = ranged(0.25, gt=0, le=1)
+    scored_fraction: float = ranged(0.25, gt=0, le=1)  # a trial's fitness: the mean score over this last fraction of its steps
     nest_radius: float = ranged(0.3, ge=0, le=10)  # m: a dark disc at the centre, a cue the ground sensors see; 0: none
 
 

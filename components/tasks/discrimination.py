@@ -25,7 +25,7 @@ from farsa.ranges import ranged
 class DiscriminationConfig(ArenaTaskConfig):
     name: str = "discrimination"
     cylinder_radius: float = ranged(0.0125, gt=0, le=10)  # m
-    cylinder_rgba: List[float] = ranged(factory=lambda: [0.9, 0.9, 0.2, 1.0], ge=0, le=1, length=4)
+    cylinder_rgba: List[float] = ranged(factory=lambda: [0.9, 0.9, 0.2, 1.0], ge=0, le=1, length=4)  # its colour, red green blue alpha in [0, 1]
     near: float = ranged(0.05, ge=0, le=100)  # m between the robot's body and the cylinder's
 
 

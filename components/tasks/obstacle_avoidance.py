@@ -27,9 +27,9 @@ from farsa.ranges import ranged
 @dataclasses.dataclass
 class ObstacleAvoidanceConfig(ArenaTaskConfig):
     name: str = "obstacle_avoidance"
-    obstacles: int = ranged(4, ge=0, le=1000)
+    obstacles: int = ranged(4, ge=0, le=1000)  # cylinders placed at random each trial
     obstacle_radius: float = ranged(0.04, gt=0, le=10)  # m
-    obstacle_rgba: List[float] = ranged(factory=lambda: [0.8, 0.3, 0.2, 1.0], ge=0, le=1, length=4)
+    obstacle_rgba: List[float] = ranged(factory=lambda: [0.8, 0.3, 0.2, 1.0], ge=0, le=1, length=4)  # their colour, red green blue alpha in [0, 1]
 
 
 @register("task", "obstacle_avoidance")

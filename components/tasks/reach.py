@@ -30,7 +30,7 @@ ENCODINGS = ("steady", "unsteady")
 class IncrementalConfig:
     start: float = ranged(0.05, gt=0, le=10)  # m
     shrink: float = ranged(0.2, ge=0, lt=1)  # fraction removed after a generation that passes
-    mean_trial_fitness_above: float = ranged(0.6, ge=0, le=1)
+    mean_trial_fitness_above: float = ranged(0.6, ge=0, le=1)  # a generation shrinks the threshold when its mean trial fitness passes this
     zero_below: float = ranged(0.01, ge=0, le=10)  # m
 
 
@@ -46,14 +46,14 @@ class SettleConfig:
 class ReachConfig(TaskConfig):
     name: str = "reach"
     encoding: str = "unsteady"  # steady | unsteady
-    incremental: bool = False
+    incremental: bool = False  # the paper's incremental variant: a trial within a shrinking threshold scores 1
     trials: int = ranged(400, ge=1, le=100000)
-    duration_s: float = ranged(17.5, gt=0, le=86400)
+    duration_s: float = ranged(17.5, gt=0, le=86400)  # a trial's length, s (the paper: up to 17.5)
     crowding: str = "euclidean"  # euclidean | per_axis: how the training subset is spread
     jitter_diameter: float = ranged(0.02, ge=0, le=1)  # m
     distance_scale: float = ranged(0.04, gt=0, le=10)  # m, eq. 2
     success_distance: float = ranged(0.05, gt=0, le=10)  # m, post-evaluation
-    hand_site: str = "l_palm"
+    hand_site: str = "l_palm"  # the site brought to the target
     # Table 1: the angles (degrees) whose combinations give the reachable targets
     grid: Dict[str, List[float]] = ranged(factory=dict, length=2)
     # clamp (degrees) that the actuators use, by interpolation from the task's YAML

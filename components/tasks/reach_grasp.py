@@ -42,7 +42,7 @@ COMPONENTS = ("D", "T", "O", "C", "Q", "G")
 
 @dataclasses.dataclass
 class CurriculumConfig:
-    trials: List[int] = ranged(factory=lambda: [4, 8, 12, 16, 20, 24, 28], ge=1, le=100000)
+    trials: List[int] = ranged(factory=lambda: [4, 8, 12, 16, 20, 24, 28], ge=1, le=100000)  # trials per individual at each level
     # success rate an individual must reach to move from trials[i] to trials[i + 1]
     advance_at: List[float] = ranged(factory=lambda: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0], ge=0, le=1)
 
@@ -53,7 +53,7 @@ class ReachGraspConfig(TaskConfig):
     trial_steps: int = ranged(300, ge=1, le=1000000)
     hold_steps: int = ranged(10, ge=0, le=100000)  # with the table removed
     long_hold_steps: int = ranged(100, ge=0, le=100000)  # the post-evaluation's stricter test: still held 5 s after the table went
-    post_evaluation_trials: int = ranged(100, ge=1, le=100000)
+    post_evaluation_trials: int = ranged(100, ge=1, le=100000)  # balls of the final test, the areas in turn
     ball_radius: float = ranged(0.03, gt=0, le=1)  # m
     ball_mass: float = ranged(0.05, gt=0, le=100)  # kg
     # sliding, torsional, rolling friction of the ball and of the table; the hand's own
@@ -61,13 +61,13 @@ class ReachGraspConfig(TaskConfig):
     ball_friction: List[float] = ranged(factory=lambda: [1.0, 0.005, 0.0001], ge=0, le=10, length=3)
     table_friction: List[float] = ranged(factory=lambda: [1.0, 0.005, 0.0001], ge=0, le=10, length=3)
     table_top: float = ranged(-0.05, ge=-10, le=10)  # m, in the robot's root frame
-    table_centre: List[float] = ranged(factory=lambda: [-0.36, 0.0], ge=-10, le=10, length=2)
-    table_half_size: List[float] = ranged(factory=lambda: [0.18, 0.2, 0.02], gt=0, le=10, length=3)
+    table_centre: List[float] = ranged(factory=lambda: [-0.36, 0.0], ge=-10, le=10, length=2)  # x, y, m
+    table_half_size: List[float] = ranged(factory=lambda: [0.18, 0.2, 0.02], gt=0, le=10, length=3)  # m
     # centres of the four ball areas: 25 and 35 cm ahead, and 10 cm left and right at 30 cm
     areas: List[List[float]] = ranged(factory=lambda: [[-0.25, 0.0], [-0.35, 0.0], [-0.30, -0.10], [-0.30, 0.10]], ge=-10, le=10, rows=2)
-    area_side: float = ranged(0.04, ge=0, le=10)
-    hand_site: str = "r_palm"
-    palm_geom: str = "r_palm_geom"
+    area_side: float = ranged(0.04, ge=0, le=10)  # m: each area a square this wide, the ball at random inside
+    hand_site: str = "r_palm"  # the palm centre, for D and the palm's end
+    palm_geom: str = "r_palm_geom"  # the palm's geom, whose contacts with the ball are T's
     arm_body: str = "r_shoulder_1"  # the grasping arm's root: a ball that touches anything else of the robot is braced, not held
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = ranged(0.05, gt=0, le=10)  # m: a held ball has fallen less than this after the table went
@@ -75,10 +75,10 @@ class ReachGraspConfig(TaskConfig):
     # success are 0 whatever follows), or this far beyond the ball areas' squares on the table
     lost_drop: float = ranged(0.1, gt=0, le=100)  # m
     lost_beyond: float = ranged(0.15, gt=0, le=100)  # m
-    end_lost_trials: bool = True
+    end_lost_trials: bool = True  # a lost ball ends its trial (its terms frozen, D and G 0)
     curriculum: CurriculumConfig = dataclasses.field(default_factory=CurriculumConfig)
-    sensors: List[Any] = dataclasses.field(default_factory=list)
-    actuators: List[Any] = dataclasses.field(default_factory=list)
+    sensors: List[Any] = dataclasses.field(default_factory=list)  # the devices, in the network's input order
+    actuators: List[Any] = dataclasses.field(default_factory=list)  # and in its output order
 
 
 @register("task", "reach_grasp")
