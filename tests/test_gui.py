@@ -420,6 +420,9 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             verdict = bench.experiment.task.verdict_step()
             assert int(table.split(":")[0].split()[1]) == bench.experiment.task.steps  # its last step with the table (1-based)
             assert all(int(e.split(":")[0].split()[1]) > verdict for e in bench.events if e.endswith(("success", "lifted")))
+            closes = [int(e.split(":")[0].split()[1]) for e in bench.events if e.endswith("the hand closes")]
+            assert closes and closes[0] > int(touch.split(":")[0].split()[1]), bench.events  # it closes on the ball it reached
+            assert "hand_extension:" in page.locator("body").inner_text()  # the hand's opening beside the terms
             _slider(page, "timeline (step)", str(verdict + 20))  # a second after the paper's test, the table gone
             page.wait_for_function(f"() => document.body.innerText.includes('step {verdict + 20} of')", timeout=30000)
             _choose(page, "camera", "the task, from the side")  # the torso bends over the ball: see it across
@@ -440,15 +443,19 @@ def network_view_names(bench) -> list[str]:
     return list(network_view.neuron_names(bench.network).values())
 
 
-def test_the_events_name_a_braced_ball_only_from_the_verdict_step():
+def test_the_events_name_a_braced_ball_from_the_verdict_step_and_the_hand_closing():
     from types import SimpleNamespace
 
     from farsa.gui.app import trial_events
 
-    def frame(step, **terms):
-        return SimpleNamespace(step=step, contacts=[], mocap_pos=np.zeros((2, 3)), terms={"lost": 0.0} | terms)
+    def frame(step, extension=1.0, **terms):
+        return SimpleNamespace(step=step, contacts=[], mocap_pos=np.zeros((2, 3)), terms={"lost": 0.0} | terms,
+                               outputs={"hand_extension": extension})
 
     verdict = 309
     assert trial_events(frame(300, braced=0.0), frame(301, braced=1.0), set(), verdict) == []  # were it to end here
     assert trial_events(frame(verdict - 1, braced=1.0), frame(verdict, braced=1.0), set(), verdict) == [f"step {verdict + 1}: braced"]
     assert trial_events(frame(verdict, braced=1.0), frame(verdict + 1, braced=1.0), set(), verdict) == []  # once
+    assert trial_events(frame(40, 0.6), frame(41, 0.4), set(), verdict) == ["step 42: the hand closes"]
+    assert trial_events(frame(41, 0.4), frame(42, 0.3), set(), verdict) == []
+    assert trial_events(frame(42, 0.3), frame(43, 0.7), set(), verdict) == ["step 44: the hand opens"]

@@ -214,9 +214,10 @@ class Workbench:
         terms = ", ".join(f"{k} {v:.3g}" for k, v in frame.terms.items())
         if frame.step < self.experiment.task.verdict_step():
             terms = f"were the trial to end here: {terms}"
+        outputs = "".join(f"{name}: {value:.3f}  \n" for name, value in frame.outputs.items())  # hand_extension
         self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
                                f"trial {int(self.trial.value)} of 0..{self.trials_count - 1}  \nfitness so far: **{fitness}**  \n"
-                               f"{terms}  \ntouching: {touching(frame.contacts)}  \n"
+                               f"{terms}  \ntouching: {touching(frame.contacts)}  \n{outputs}"
                                f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
         self.events_text.content = "events: " + ("; ".join(self.events) if self.events else "none yet")
         drawing = network_view.svg(self.network, frame.sensors, frame.hidden, frame.motors, self.clamp)
@@ -366,7 +367,7 @@ CELL = "border-bottom: 1px solid #ddd; padding: 2px 4px; vertical-align: top; ov
 
 def trial_events(previous, frame, robot: set[str], verdict_step: int = 0) -> list[str]:
     """What happened at this step, against the one before: the robot's first touch of each body, a prop the
-    task moved (the grasp's table taken away), a term that switched on (the ball lost; from the task's
+    task moved (the grasp's table taken away), the hand closing or opening past half open, a term that switched on (the ball lost; from the task's
     verdict step on, the trial a success, the ball lifted or braced against the robot's body: before it
     they only say what an end there would give, a ball resting on the table under a finger "held")."""
     if previous is None:
@@ -380,6 +381,9 @@ def trial_events(previous, frame, robot: set[str], verdict_step: int = 0) -> lis
         found.append(f"step {step}: the hand touches the {body}")
     if previous.mocap_pos.shape == frame.mocap_pos.shape and np.abs(frame.mocap_pos - previous.mocap_pos).max(initial=0) > 0.05:
         found.append(f"step {step}: the task moves a prop (the table goes, or a new target)")
+    opening = frame.outputs.get("hand_extension"), previous.outputs.get("hand_extension")
+    if None not in opening and (opening[0] < 0.5) != (opening[1] < 0.5):  # across half open, either way
+        found.append(f"step {step}: the hand {'closes' if opening[0] < 0.5 else 'opens'}")
     for term in ("lost", "success", "lifted", "braced"):  # braced: in the hand but pressed on the robot's body
         decided = term == "lost" or frame.step >= verdict_step
         before = previous.terms.get(term, 0.0) if previous.step >= verdict_step or term == "lost" else 0.0

@@ -34,6 +34,7 @@ class Frame:
     fitness: float | None  # the trial's fitness if it ended now (Task.score), where the task can say
     terms: dict  # the task's details at this step (for the grasp: D, T, O, C, Q, G)
     contacts: list = dataclasses.field(default_factory=list)  # (body, body, position, normal, normal force N) now
+    outputs: dict = dataclasses.field(default_factory=dict)  # the components' declared one-number outputs (hand_extension)
 
 
 class LiveTrial:
@@ -113,7 +114,7 @@ class LiveTrial:
         frame = Frame(step=step, qpos=sim.qpos[0].copy(), mocap_pos=np.array(sim.mocap_pos[0]), sensors=inputs[0].copy() if step >= 0 else np.zeros(inputs.shape[1]),  # nothing read yet
                       hidden=np.array(network.hidden_state(0), dtype=float),
                       motors=np.zeros(network.n_out) if outputs is None else np.array(outputs[0], dtype=float),
-                      fitness=fitness, terms=terms, contacts=self._contacts(sim))
+                      fitness=fitness, terms=terms, contacts=self._contacts(sim), outputs=self._outputs(sim))
         self.frames.append(frame)
         self.on_frame(frame)
         started = time.monotonic()
@@ -126,6 +127,19 @@ class LiveTrial:
                 self._steps_allowed -= 1
         if self._playing:  # at the chosen speed: one control step of simulated time per real dt / speed
             time.sleep(max(0.0, self.experiment.control_dt / max(self.speed, 1e-3) - (time.monotonic() - started)))
+
+    def _outputs(self, sim) -> dict[str, float]:
+        """Simulation 0's value of each declared output that is one number per simulation."""
+        found = {}
+        for name in self.experiment.view.providers:
+            for read in self.experiment.view.readings(name)[:1]:
+                try:
+                    value = np.asarray(read(sim))
+                except AttributeError:  # a sensor's reading before its first step: nothing yet
+                    continue
+                if value.ndim == 1:
+                    found[name] = float(value[0])
+        return found
 
     def _contacts(self, sim) -> list[tuple[str, str, np.ndarray, np.ndarray, float]]:
         """What touches what in simulation 0, by body name (the robot's prefix dropped), with the normal force."""
