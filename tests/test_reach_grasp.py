@@ -238,10 +238,12 @@ def test_a_ball_pressed_against_the_robots_hips_is_braced_not_held():
     trials = {"ball": balls, "hold_steps": np.full(len(balls), 100)}
     _, _, details = experiment.evaluate(np.asarray(BRACED["genome"])[None], trials)
     braced = np.arange(len(balls)) < len(BRACED["braced_balls"])
-    assert (details["braced"][0, braced] == 1).all()  # what the old rule counted as held: up, palm or fingers on it
+    assert (details["braced_long"][0, braced] == 1).all()  # what the old rule counted as held: up, palm or fingers on it
     for rate in ("success", "held_long", "lifted"):
         assert not details[rate][0, braced].any(), rate
-    assert (details["held_long"][0, ~braced] == 1).all() and not details["braced"][0, ~braced].any()
+    assert (details["held_long"][0, ~braced] == 1).all() and not details["braced_long"][0, ~braced].any()
+    report = experiment.task.report({k: v[0] for k, v in details.items()})
+    assert report["by_area"][0]["braced 5 s %"] > 0 and "braced %" in report["by_area"][0]
 
 
 def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():

@@ -247,6 +247,10 @@ class ReachGrasp(Task):
         """Up (fallen less than success_drop), touched by the hand, not braced against the body, not lost."""
         return (o_z > -self.cfg.success_drop) & (touched["fingers"] | touched["palm"]) & ~touched["body"] & ~self.lost
 
+    def _braced(self, o_z, touched) -> np.ndarray:
+        """Up and touched by the hand, but pressed on the robot's body: what _held refuses."""
+        return (o_z > -self.cfg.success_drop) & (touched["fingers"] | touched["palm"]) & touched["body"] & ~self.lost
+
     def still_running(self, sim, step: int) -> np.ndarray | None:
         """The trials whose ball is not lost; a lost one is frozen where it was lost."""
         if self.end_lost_trials and step < self.steps - 1:  # once the table is gone, a fall is the test
@@ -267,15 +271,14 @@ class ReachGrasp(Task):
         held = self._held(o_z, touched)
         palm = self.palm_end
         details = components | {"success": held.astype(float), "lifted": (held & (o_z > 0)).astype(float),
+                                "braced": self._braced(o_z, touched).astype(float),
                                 "lost": self.lost.astype(float), "palm_x": palm[:, 0], "palm_y": palm[:, 1],
                                 "palm_z": palm[:, 2]} \
             | {f"touch_{part}": (self.touched_end or touched)[part].astype(float) for part in touched}
         if self.long_hold_extra:  # these trials had the long hold: read it now
             long_z, long_touched = self._ball_state(sim)
             details["held_long"] = self._held(long_z, long_touched).astype(float)
-        last_z, last_touched = self._ball_state(sim)  # at the trial's end: up and in the hand, but braced
-        details["braced"] = ((last_z > -self.cfg.success_drop) & (last_touched["fingers"] | last_touched["palm"])
-                             & last_touched["body"] & ~self.lost).astype(float)
+            details["braced_long"] = self._braced(long_z, long_touched).astype(float)
         return fitness, details
 
     # -- curriculum ---------------------------------------------------------------------
@@ -329,7 +332,8 @@ class ReachGrasp(Task):
                     for k, axis in enumerate("xyz")}
             row |= {f"{part} touch %": round(100.0 * float(details[f"touch_{part}"][mine].mean()), 1)
                     for part in ("fingers", "palm", "arm", "body")}
-            row["braced %"] = round(100.0 * float(details["braced"][mine].mean()), 1)
+            row |= {label: round(100.0 * float(details[name][mine].mean()), 1)
+                    for name, label in (("braced", "braced %"), ("braced_long", "braced 5 s %")) if name in details}
             by_area.append(row)
         palm_means = np.array(palm_means).reshape(-1, 3)
         spread = float(np.max(np.linalg.norm(palm_means[:, None] - palm_means[None], axis=2))) if len(palm_means) > 1 else 0.0
