@@ -6,6 +6,7 @@ test:
   engine: null
   lesion: []
   clamp: null
+  genome: null
 replay:
   on_improvement: true
   at_end: true
@@ -14,6 +15,7 @@ replay:
 selection:
   parents: true
   champions: 20
+  rank_by: null
 robot:
   name: icub
   base_pos:
@@ -90,6 +92,7 @@ task:
   area_side: 0.04
   hand_site: r_palm
   palm_geom: r_palm_geom
+  arm_body: r_shoulder_1
   digits:
     thumb: r_thumb_1
     index: r_index_1
@@ -215,7 +218,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 200
+  generations: 250
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05
@@ -230,5 +233,6 @@ engine:
   integrator: implicitfast
   cone: elliptic
   impratio: 10.0
+  persistent: true
 evaluator:
   name: local

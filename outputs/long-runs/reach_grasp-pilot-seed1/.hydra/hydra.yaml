@@ -117,13 +117,13 @@ hydra:
     task:
     - seed=1
     - engine.threads=1
-    - algorithm.generations=200
+    - algorithm.generations=250
     - resume=true
     - +experiment=icub_reach_grasp
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=200,engine.threads=1,resume=true,seed=1
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=250,engine.threads=1,resume=true,seed=1
     id: ???
     num: ???
     config_name: config

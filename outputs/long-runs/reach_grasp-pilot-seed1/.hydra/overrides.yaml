@@ -1,5 +1,5 @@
 - seed=1
 - engine.threads=1
-- algorithm.generations=200
+- algorithm.generations=250
 - resume=true
 - +experiment=icub_reach_grasp
