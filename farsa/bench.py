@@ -48,6 +48,18 @@ def _measure(function, repeats: int) -> float:
     return best
 
 
+def _measure_side_by_side(functions: dict, repeats: int) -> dict:
+    """The best wall time of each function over `repeats` rounds that call each in turn: a burst
+    of load on a shared machine then slows both sides of a ratio, not one."""
+    best = dict.fromkeys(functions, np.inf)
+    for _ in range(repeats):
+        for name, function in functions.items():
+            started = time.perf_counter()
+            function()
+            best[name] = min(best[name], time.perf_counter() - started)
+    return best
+
+
 def evolved_population(experiment, run_dir=EVOLVED_REACH) -> np.ndarray:
     """The genomes a run's next generation evaluates (parents and offspring), as its checkpoint asks."""
     params, _ = experiment.make_algorithm().ask(checkpoint.load(run_dir)["algorithm"])
@@ -73,9 +85,9 @@ def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tupl
     return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), experiment.steps_run / nominal
 
 
-def _raw_rate(experiment, nsim: int, threads: int, steps: int, repeats: int, controls=None) -> float:
-    """Control steps per second of plain mujoco.batch stepping: a constant control (the start
-    posture), or `controls` (nsim, steps, nu) replayed."""
+def _raw_stepping(experiment, nsim: int, threads: int, steps: int, controls=None):
+    """(a function that runs plain mujoco.batch stepping, the control steps it runs): a constant
+    control (the start posture), or `controls` (nsim, steps, nu) replayed."""
     batch = mujoco.batch.Batch(experiment.model, nsim=nsim, nthread=threads)
     qpos, ctrl = batch.bind("qpos"), batch.bind("ctrl")
     substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
@@ -91,7 +103,13 @@ def _raw_rate(experiment, nsim: int, threads: int, steps: int, repeats: int, con
                 ctrl[:] = controls[:, step]
             batch.step(nstep=substeps)
 
-    return nsim * steps / _measure(run, repeats)
+    return run, nsim * steps
+
+
+def _raw_rate(experiment, nsim: int, threads: int, steps: int, repeats: int) -> float:
+    """Control steps per second of plain mujoco.batch stepping at a constant control."""
+    run, count = _raw_stepping(experiment, nsim, threads, steps)
+    return count / _measure(run, repeats)
 
 
 def _loop_rate(experiment, steps: int) -> float:
@@ -181,10 +199,22 @@ def run(quick: bool, only: list[str] | None = None) -> list[dict]:
                    "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2),
                    "steps_run": round(steps_run, 4)}
             if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
-                row["ratio_vs_replay"] = round(steps_per_s / _raw_rate(physics, nsim, threads, 0, 2, controls), 3)
+                row["ratio_vs_replay"] = _ratio_vs_replay(experiment, individuals, params, controls, threads, 3 if quick else 4)
             rows.append(row)
             print(_row(rows[-1]), flush=True)
     return rows
+
+
+def _ratio_vs_replay(experiment, individuals: int, params, controls: np.ndarray, threads: int, repeats: int) -> float:
+    """farsa's evaluation against its own controls replayed in raw MuJoCo, timed in turns."""
+    if params is None:
+        params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
+    trials = experiment.training_trials(np.random.default_rng(1))
+    replay, _ = _raw_stepping(experiment, len(controls), threads, 0, controls)
+    best = _measure_side_by_side({"farsa": lambda: experiment.evaluate(params, trials), "replay": replay}, repeats)
+    # as the other ratios: farsa's early-ended steps count as done; the replay runs every step it recorded
+    nominal = len(params) * len(next(iter(trials.values()))) * experiment.task.trial_steps
+    return round(best["replay"] / best["farsa"] * nominal / controls[:, :, 0].size, 3)
 
 
 def _row(row: dict) -> str:

@@ -1,12 +1,15 @@
 """MuJoCo physics for a whole batch at once, through `mujoco.batch.Batch`.
 
 Each control step is `substeps` calls of mj_step, run in C on `threads` threads (0: all
-cores); results are bit-identical at any thread count. Positions are recomputed after
-each control step (stage mjSTAGE_POS), so sensors read the current state. The batch is
-persistent (one MjData per simulation), so the next step starts from those positions
-instead of computing them again: measured on the dynamic reach, farsa at 0.89-0.91 of raw
-stepping without it and 0.96-0.99 with it, bit for bit the same results, for about 0.25 MB
-of memory touched per simulation (800 grasp simulations: 0.49 GB against 0.29 GB).
+cores); results are bit-identical at any thread count. Positions and velocities are
+recomputed after each control step (stage mjSTAGE_VEL), so sensors read the current state.
+The batch is persistent (one MjData per simulation), so the next step starts from those
+stages instead of computing them again: stepping then costs what plain stepping does.
+Measured in turns on the dynamic reach's replayed controls: stage mjSTAGE_POS, which the
+next step cannot continue from, cost 10-19 % more than mjSTAGE_VEL; without persistence
+mjSTAGE_POS cost 11-15 % more; results bit for bit the same in all (reach, grasp, Khepera).
+Persistence touches about 0.25 MB of memory per simulation (800 grasp simulations: 0.49 GB
+against 0.29 GB).
 """
 
 from __future__ import annotations
@@ -129,7 +132,7 @@ class DynamicSimulation(Simulation):
         self._warned = self.batch.warning[:, UNSTABLE_WARNINGS, 1].sum(axis=1)
 
     def forward(self) -> None:
-        self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+        self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_VEL)
 
     def step(self, ids=None) -> None:
         """One control step of the simulations `ids` (None: all); the others stay as they are.
@@ -141,7 +144,7 @@ class DynamicSimulation(Simulation):
         ids = running(ids, self.failed)
         expected = (self.time if ids is None else self.time[ids]) + self.control_step
         try:
-            self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_POS)
+            self.batch.step(ids, nstep=self.substeps, stage=mujoco.mjtStage.mjSTAGE_VEL)
         except mujoco.batch.SimulationError as err:
             self.failed[err.ids if ids is None else np.asarray(ids)[err.ids]] = True
         stepped = slice(None) if ids is None else ids
