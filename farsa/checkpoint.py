@@ -1,6 +1,6 @@
 """`<run dir>/checkpoint.npz`: everything a run needs to continue, bit for bit.
 
-A checkpoint is one nested dict (the algorithm's state, the curriculum, the history, ...)
+A checkpoint is one nested dict (the algorithm's state, the curriculum, the generation, ...)
 stored as it is: every numpy array is an array of the npz, named by its path
 ("algorithm/parents"), and the rest is one JSON tree in which each array is a reference
 {"__array__": path}. Written to a temporary file, fsynced, then os.replace'd, so a kill
@@ -19,7 +19,10 @@ import numpy as np
 from .errors import FarsaError
 
 NAME = "checkpoint.npz"
-FORMAT = 2  # 1: before the algorithms' state became an explicit value (farsa 0.1)
+FORMAT = 3
+# 1: before the algorithms' state became an explicit value (farsa 0.1); 2: with the run's history of
+# generations, rewritten every generation (5 MB by generation 4700 of a reach run), which the run log holds
+READABLE = (2, 3)
 ARRAY = "__array__"
 
 
@@ -68,7 +71,7 @@ def load(run_dir) -> dict:
             meta = json.loads(str(stored["__meta__"]))
     except (ValueError, OSError, KeyError) as err:
         raise FarsaError(f"{path} is unreadable ({err}); it cannot be resumed") from None
-    if meta.get("format") != FORMAT:
-        raise FarsaError(f"{path} is a checkpoint of an older farsa (format {meta.get('format', 1)}, this one reads {FORMAT}); "
-                         f"start the run again")
+    if meta.get("format") not in READABLE:
+        raise FarsaError(f"{path} is a checkpoint of another farsa (format {meta.get('format', 1)}, this one reads "
+                         f"{' and '.join(map(str, READABLE))}); start the run again, or resume it with the farsa that wrote it")
     return _join(meta, arrays)

@@ -80,7 +80,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
     run_dir = pathlib.Path(run_dir) if run_dir is not None else None
     if resume:
         stored = checkpoint.load(run_dir)
-        state, curriculum, history = stored["algorithm"], stored["curriculum"], stored["history"]
+        state, curriculum = stored["algorithm"], stored["curriculum"]
         start = stored["generation"] + 1
         log.info("resuming %s at generation %d", run_dir, start + 1)
     runlog = replays = None
@@ -91,6 +91,11 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         earlier = RunRecord(run_dir) if resume else None
         first_start = earlier.start_ns if resume else None
         best_records = [b for b in earlier.best if b["generation"] < start] if resume else []
+        if resume:  # the generations' records come from the run log, not the checkpoint (which stays small)
+            history = [g for g in earlier.generation_stats if g["generation"] < start]
+            if len(history) != start:
+                log.warning("the run log in %s holds %d of the %d generations before the checkpoint; the rest are not in "
+                            "the history", run_dir, len(history), start)
         runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
         replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)
         replays.best = max((h["best"] for h in history), default=-np.inf)  # a resumed run's replays: as if never stopped
@@ -108,7 +113,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
                 best_records.append(best)
                 if run_dir is not None:
                     checkpoint.save(run_dir, {"generation": generation, "algorithm": state, "curriculum": curriculum,
-                                              "history": history, "config": resolved_yaml(cfg)})
+                                              "config": resolved_yaml(cfg)})
                 shown = " ".join(f"{k} {v:.4g}" for k, v in curriculum.items())
                 progress.update(generation, stats["best"], stats["mean"], stats["evaluations"], shown)
                 if received:

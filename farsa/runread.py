@@ -85,6 +85,11 @@ class RunRecord:
         return pd.DataFrame.from_records(self._by_generation("/farsa/generation"))
 
     @property
+    def generation_stats(self) -> list[dict]:
+        """The /farsa/generation records as written, one per generation."""
+        return self._by_generation("/farsa/generation")
+
+    @property
     def best(self) -> list[dict]:
         """The /farsa/best records, one per generation: genome, fitness, champion's trials."""
         return self._by_generation("/farsa/best")

@@ -295,3 +295,22 @@ def test_backprop_learns_the_teachers_reach_from_its_demonstrations():
     untrained = before.init(np.random.SeedSequence((farsa.compose(REACH).seed,)))["params"]
     reached = [np.mean(experiment.evaluate(p, trials)[2]["distance"][0] < 0.05) for p in (untrained, result["best_params"])]
     assert reached[0] < 0.1 and reached[1] > 0.8  # measured: 1 % and 95 %
+
+
+def test_a_checkpoint_stays_small_and_a_resumed_run_reads_its_history_from_the_log(tmp_path):
+    """The checkpoint is rewritten every generation: it holds the state to continue from, not the run's
+    history (5 MB of JSON by generation 4700 of a reach run, once), which the run log keeps."""
+    from farsa import checkpoint
+
+    run = QUICK + ["engine.threads=1"]
+    (tmp_path / "whole").mkdir()
+    (tmp_path / "run").mkdir()
+    whole = farsa.compile(farsa.compose(run + ["algorithm.generations=6"])).evolve(tmp_path / "whole", post_evaluate=False)
+    farsa.compile(farsa.compose(run + ["algorithm.generations=2"])).evolve(tmp_path / "run", post_evaluate=False)
+    early = (tmp_path / "run" / checkpoint.NAME).stat().st_size
+    resumed = farsa.compile(farsa.compose(run + ["algorithm.generations=6"])).evolve(tmp_path / "run", post_evaluate=False,
+                                                                                      resume=True)
+    assert abs((tmp_path / "run" / checkpoint.NAME).stat().st_size - early) < 64  # the same size 4 generations on
+    assert "history" not in checkpoint.load(tmp_path / "run")
+    untimed = [[{k: v for k, v in g.items() if k != "wall_s"} for g in r["history"]] for r in (whole, resumed)]
+    assert untimed[0] == untimed[1] and len(untimed[1]) == 6
