@@ -187,6 +187,11 @@ class Robot(Component, abc.ABC):
         """The robot's own figures that devices and tasks may use (WorldView.robot_constants)."""
         return {}
 
+    def visual_meshes(self) -> dict:
+        """Body name (unprefixed) -> its looks as triangles (n, 3, 3) in the body's frame, which a
+        viewer draws instead of the body's collision geoms (then an overlay); {}: the geoms are its looks."""
+        return {}
+
 
 # -- devices --------------------------------------------------------------------------
 

@@ -32,6 +32,7 @@ class WorldMJCF:
 class CompiledWorld:
     model: mujoco.MjModel
     xml: str  # the whole world as compiled, gravity compensation and all
+    spec: mujoco.MjSpec  # the world before compiling fused welded links into their parents (a viewer keeps every body)
     qpos0: np.ndarray  # the start state: driven joints at the start posture
     prefixes: tuple  # each robot copy's name prefix
     driven_joints: tuple  # robot joints an actuator drives (unprefixed), sorted
@@ -124,6 +125,7 @@ def compile_world(robot: Robot, task: Task, sensors: list, actuators: list, engi
                     body.gravcomp = 1.0
         for part in [task, *devices]:
             part.build_spec(spec, lambda name: prefixes[0] + name)
+        authored = spec.copy()
         model = spec.compile()
         xml = spec.to_xml()
     except ValueError as err:
@@ -133,4 +135,4 @@ def compile_world(robot: Robot, task: Task, sensors: list, actuators: list, engi
         for joint in driven:
             qpos0[model.joint(prefix + joint).qposadr[0]] = np.radians(posture.get(joint, 0.0))
     qpos0.flags.writeable = False
-    return CompiledWorld(model, xml, qpos0, prefixes, tuple(driven), tuple(welded), task.control_dt)
+    return CompiledWorld(model, xml, authored, qpos0, prefixes, tuple(driven), tuple(welded), task.control_dt)

@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -127,6 +128,18 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
                 time.sleep(1.5)
                 shots.append(_pixels(page))
             assert np.mean(np.any(shots[0] != shots[1], axis=-1)) > 0.001
+            # the timeline's keys: right steps on, left looks back, space plays and pauses
+            page.evaluate("document.activeElement.blur()")  # a focused button would take space as its own click
+            shown = _step_shown(page)
+            page.keyboard.press("ArrowRight")
+            page.wait_for_function(f"() => document.body.innerText.includes('step {shown + 1} of')", timeout=30000)
+            page.keyboard.press("ArrowLeft")
+            page.wait_for_function(f"() => document.body.innerText.includes('step {shown} of')", timeout=30000)
+            assert "(looking back)" in page.inner_text("body")
+            page.keyboard.press("Space")
+            page.wait_for_function("() => document.body.innerText.includes('(playing)')", timeout=30000)
+            page.keyboard.press("Space")
+            page.wait_for_function("() => document.body.innerText.includes('(paused)')", timeout=30000)
             free = _motors(page)
             assert len(free) == 6 and free[0] != 0.25
             # drive motor.0 by hand: from the next step its output is the slider's
@@ -164,6 +177,10 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
     figure = float(re.search(r"reached_percent ([0-9.]+)", cli.stdout).group(1))
     assert shown == pytest.approx(figure, abs=1e-3)
     assert list((reach_run / "workbench").glob("*/run.mcap"))  # the page's post-evaluation, logged in the run
+
+
+def _step_shown(page) -> int:
+    return int(re.search(r"step (\d+) of", page.inner_text("body")).group(1))
 
 
 def _slider(page, label: str, value: str) -> None:
@@ -325,6 +342,36 @@ def test_the_camera_at_load_sees_the_hand_and_what_it_works_on(task):
         assert not unblocked(old, data.site_xpos[prop])
 
 
+def test_the_icub_is_drawn_from_its_meshes_where_physics_puts_its_links_with_collision_shapes_on_demand():
+    import viser
+
+    from farsa.gui.scene import Scene
+
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp"]))
+    model, looks = experiment.model, experiment.robot.visual_meshes()
+    assert "r_hand" not in looks and {"r_forearm", "l_upper_arm", "head", "chest"} <= set(looks)  # the five-finger hand's own
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        scene = Scene(server, model, qpos=experiment.qpos0, focus=experiment.task.focus_sites(), spec=experiment.world.spec, looks=looks)
+        drawn = {scene.model.body(b).name.split("/")[-1] for b in range(scene.model.nbody)}
+        assert set(looks) <= drawn  # every link with looks keeps its frame (the physics model fuses most of them away)
+        # a posture the arm has mid-trial: each body physics keeps is drawn where physics has it
+        data = mujoco.MjData(model)
+        data.qpos[:] = experiment.qpos0
+        hinges = model.jnt_qposadr[model.jnt_type == mujoco.mjtJoint.mjJNT_HINGE]
+        data.qpos[hinges] += np.random.default_rng(0).uniform(-0.3, 0.3, len(hinges))
+        mujoco.mj_kinematics(model, data)
+        scene.update(data.qpos, data.mocap_pos)
+        for b in range(1, model.nbody):
+            np.testing.assert_allclose(scene.data.xpos[scene.model.body(model.body(b).name).id], data.xpos[b], atol=1e-9)
+        assert [scene.model.site(s).name for s in scene.focus] == [model.site(s).name for s in experiment.task.focus_sites()]
+        assert scene.collision_shapes and not any(shape.visible for shape in scene.collision_shapes)
+        scene.show_collision_shapes(True)
+        assert all(shape.visible for shape in scene.collision_shapes)
+    finally:
+        server.stop()
+
+
 def test_the_robots_sides_and_hands_read_apart_and_props_keep_their_colours():
     from farsa.gui.scene import part_colour
 
@@ -375,7 +422,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
     keep = pathlib.Path(os.environ.get("FARSA_SCREENSHOTS", tmp_path))
     try:
         bench = Workbench(run, server)
-        ball = bench.experiment.model.body("ball").id
+        ball = bench.scene.model.body("ball").id  # the scene's model keeps every link as a body
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, args=[
                 "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
@@ -405,6 +452,15 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             pixels = _pixels(page)
             marked = np.all(np.abs(pixels.astype(int) - CONTACT_COLOUR) < 40, axis=-1)
             assert marked.sum() > 20, marked.sum()  # the contact markers, drawn in their own colour
+            # the collision shapes over the iCub's meshes on demand, and gone again
+            page.get_by_label("collision shapes").check()
+            time.sleep(1.5)
+            overlaid = _pixels(page)
+            page.screenshot(path=str(keep / "grasp-collision-shapes.png"))
+            page.get_by_label("collision shapes").uncheck()
+            time.sleep(1.5)
+            changed, back = (np.mean(np.any(np.abs(a.astype(int) - pixels) > 30, axis=-1)) for a in (overlaid, _pixels(page)))
+            assert changed > 0.01 and back < changed / 5, (changed, back)
             # one name per neuron: the network view's labels are the mixer's
             page.get_by_text("Lesions and mixer").click()
             drawn = set(page.locator("svg text").all_text_contents())

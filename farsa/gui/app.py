@@ -22,6 +22,8 @@ from .scene import VIEWS, Scene
 
 RESULT = "the run's result (as action=test selects it)"
 MODES = ("free", "lesion", "drive")
+# the timeline's keys: viser hotkey name -> the control it works
+SHORTCUTS = {"space": "play or pause", "arrowright": "step", "arrowleft": "step back", "N": "next trial", "R": "restart"}
 
 
 class Workbench:
@@ -34,12 +36,13 @@ class Workbench:
         self.server, self.network = server, self.experiment.network
         self.clamp: dict[str, float] = {}
         self.live: LiveTrial | None = None
-        self.last_drawn, self.loads, self.shown_step = 0.0, 0, 0
+        self.last_drawn, self.last_charted, self.loads, self.shown_step = 0.0, 0.0, 0, 0
         self.events: list[str] = []
         model = self.experiment.model  # the robot's bodies carry its prefix ("icub/r_thumb_3"); props do not
         self.robot_bodies = {model.body(b).name.split("/")[-1] for b in range(model.nbody) if "/" in model.body(b).name}
         self.trace: list[np.ndarray] = []
-        self.scene = Scene(server, self.experiment.model, qpos=self.experiment.qpos0, focus=self.experiment.task.focus_sites())
+        self.scene = Scene(server, self.experiment.model, qpos=self.experiment.qpos0, focus=self.experiment.task.focus_sites(),
+                           spec=self.experiment.world.spec, looks=self.experiment.robot.visual_meshes())
         self._build_gui()
         self.load()
         threading.Thread(target=self._follow_the_run, daemon=True).start()
@@ -83,9 +86,14 @@ class Workbench:
             gui.add_button("load").on_click(lambda _: self.load())
             self.camera = gui.add_dropdown("camera", VIEWS, initial_value=VIEWS[0])
             self.camera.on_update(lambda _: self.scene.set_view(self.camera.value))
+            if self.scene.collision_shapes:
+                shapes = gui.add_checkbox("collision shapes", initial_value=False)
+                shapes.on_update(lambda _: self.scene.show_collision_shapes(shapes.value))
         with gui.add_folder("Simulation"):
             buttons = gui.add_button_group("control", ("play", "pause", "step back", "step", "next trial", "restart"))
             buttons.on_click(lambda event: self._control(event.target.value))
+            for key, action in SHORTCUTS.items():  # also in viser's command palette (ctrl+K), with the key beside each
+                gui.add_command(action, hotkey=key, description=f"key: {key}").on_trigger(lambda _, action=action: self._control(action))
             # the steps run so far, to look back at without simulating again; "step" and "play" go on from the last
             self.timeline = gui.add_slider("timeline (step)", min=0, max=max(1, self.experiment.task.trial_steps), step=1,
                                            initial_value=0)
@@ -135,6 +143,8 @@ class Workbench:
 
     def _control(self, action: str) -> None:
         live = self.live
+        if action == "play or pause":
+            action = "pause" if live.playing else "play"
         if action == "play":
             live.play()
         elif action == "pause":
@@ -193,7 +203,9 @@ class Workbench:
             return  # the page redraws at most 20 times a second
         self.last_drawn = now
         self._display(frame, "finished" if finished else "playing" if playing else "paused")
-        self._draw_monitor()
+        if now - self.last_charted >= 0.5 or finished or not playing:  # the whole trace goes each time: twice a second
+            self.last_charted = now
+            self._draw_monitor()
 
     def _look_back(self, step: int) -> None:
         """Show a step already run (timeline, step back): the scene, terms and network as they were."""

@@ -1,5 +1,7 @@
-"""The compiled MuJoCo world as a viser scene: a frame per body, its visible geoms as meshes
-(trimesh's primitives), a floor grid, lights with shadows; `update` moves the frames to a state."""
+"""The compiled MuJoCo world as a viser scene: a frame per body, the robot's own looks where it
+has them (the iCub's meshes from icub-models) with its collision geoms as an overlay, the other
+visible geoms as meshes (trimesh's primitives), a floor grid, lights with shadows; `update`
+moves the frames to a state."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import numpy as np
 TARGET_COLOUR = (230, 40, 40)
 CONTACT_COLOUR = (230, 0, 160)
 HAND_SITE_COLOUR = (250, 200, 0)
+COLLISION_COLOUR = (40, 170, 90)  # the overlay of the shapes physics collides, over the robot's looks
 # the robot's parts by side, so left and right and the hands read at a glance; props keep their own colours
 SIDE_COLOURS = {"l_": (70, 120, 215), "r_": (225, 125, 45)}
 HAND_PARTS = ("hand", "palm", "thumb", "index", "middle", "ring", "little", "finger")
@@ -81,9 +84,40 @@ def framing(model: mujoco.MjModel, data: mujoco.MjData, focus: list[int], view: 
     return look + distance * offset / np.linalg.norm(offset), look
 
 
+def unfused(authored: mujoco.MjSpec) -> mujoco.MjModel:
+    """The world compiled again with every body kept: the compiler fuses welded links into their
+    parents for physics, which would leave a link's looks without its frame. Joints, and so qpos
+    and mocap_pos, are the same as the physics model's."""
+    spec = authored.copy()
+    spec.compiler.fusestatic = False
+    return spec.compile()
+
+
+LOOKS_FACES = 1000  # at most, a link: the iCub's 146,000 triangles cut to about 18,000, so software WebGL keeps up
+
+
+def _looks_mesh(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices, faces) of a link's triangle soup (n, 3, 3): each corner shared once (smooth shading,
+    a quarter of the data), then decimated to LOOKS_FACES by trimesh's quadric decimation."""
+    import trimesh
+
+    vertices, faces = np.unique(triangles.reshape(-1, 3).round(6), axis=0, return_inverse=True)
+    mesh = trimesh.Trimesh(vertices, faces.reshape(-1, 3), process=False)
+    if len(mesh.faces) > LOOKS_FACES:
+        mesh = mesh.simplify_quadric_decimation(face_count=LOOKS_FACES)
+    return np.asarray(mesh.vertices, np.float32), np.asarray(mesh.faces, np.uint32)
+
+
 class Scene:
     def __init__(self, server, model: mujoco.MjModel, root: str = "/world", qpos: np.ndarray | None = None,
-                 focus: list[int] | None = None):
+                 focus: list[int] | None = None, spec: mujoco.MjSpec | None = None, looks: dict | None = None):
+        """model: the physics model, focus its site ids; with the world's spec before fusing (CompiledWorld.spec)
+        and the robot's looks (Robot.visual_meshes), the robot is drawn as it looks, its collision geoms an overlay."""
+        looks = looks or {}
+        if looks and spec is not None:
+            drawn = unfused(spec)
+            focus = [drawn.site(model.site(s).name).id for s in focus or []]
+            model = drawn
         self.model, self.data, self.root = model, mujoco.MjData(model), root
         self.server, self.focus, self.view, self.reframe = server, list(focus or []), VIEWS[0], False
         scene = server.scene
@@ -101,16 +135,28 @@ class Scene:
         scene.add_light_directional(f"{root}/sun", intensity=2.0, cast_shadow=True, position=(1.5, -1.0, 3.0),
                                     wxyz=_looking_down())
         scene.add_light_ambient(f"{root}/sky", intensity=0.6)
-        self.frames = {}
+        self.frames, self.collision_shapes = {}, []
+        self._sent = np.full((model.nbody, 7), np.nan)  # the poses the page has: none yet
         for body in range(1, model.nbody):
-            name = f"{root}/b{body}"
+            name, body_name = f"{root}/b{body}", model.body(body).name
             self.frames[body] = scene.add_frame(name, show_axes=False)
+            triangles = looks.get(body_name.split("/")[-1]) if "/" in body_name else None
+            if triangles is not None:
+                colour = part_colour(body_name, np.ones(4))[:3]
+                scene.add_mesh_simple(f"{name}/looks", *_looks_mesh(triangles), color=tuple(int(c * 255) for c in colour), cast_shadow=False)
             for g in np.flatnonzero(model.geom_bodyid == body):
                 if model.geom_rgba[g, 3] == 0 or model.geom_group[g] > 2:
                     continue
                 mesh = _mesh(model, g)
-                if mesh is not None:
-                    scene.add_mesh_trimesh(f"{name}/g{g}", mesh, position=tuple(model.geom_pos[g]), wxyz=tuple(model.geom_quat[g]))
+                if mesh is None:
+                    continue
+                where = {"position": tuple(model.geom_pos[g]), "wxyz": tuple(model.geom_quat[g])}
+                if triangles is None:
+                    scene.add_mesh_trimesh(f"{name}/g{g}", mesh, **where)
+                else:  # what physics collides, drawn over the looks on demand (a capsule fatter than the arm shows)
+                    self.collision_shapes.append(scene.add_mesh_simple(
+                        f"{name}/g{g}", np.asarray(mesh.vertices, np.float32), np.asarray(mesh.faces, np.uint32),
+                        color=COLLISION_COLOUR, opacity=0.5, visible=False, **where))
         if self.focus:  # the hand's site (the palm), where the task measures the hand
             import trimesh
 
@@ -126,6 +172,10 @@ class Scene:
                 marker = trimesh.creation.icosphere(subdivisions=2, radius=0.025)
                 marker.visual.face_colors = np.tile((*TARGET_COLOUR, 255), (len(marker.faces), 1))
                 scene.add_mesh_trimesh(f"{root}/b{model.site_bodyid[s]}/site{s}", marker, position=tuple(model.site_pos[s]))
+
+    def show_collision_shapes(self, shown: bool) -> None:
+        for shape in self.collision_shapes:
+            shape.visible = shown
 
     def set_view(self, view: str) -> None:
         """Move every open page's camera to a view (VIEWS); "following the hand" keeps it on the hand."""
@@ -164,9 +214,12 @@ class Scene:
         if self.model.nmocap and mocap_pos is not None:
             self.data.mocap_pos[:] = mocap_pos
         mujoco.mj_kinematics(self.model, self.data)
-        for body, frame in self.frames.items():
-            frame.position = tuple(self.data.xpos[body])
-            frame.wxyz = tuple(self.data.xquat[body])
+        poses = np.concatenate([self.data.xpos, self.data.xquat], axis=1)
+        for body in np.flatnonzero(np.any(poses != self._sent, axis=1)):  # a message per body that moved, not per body
+            if body in self.frames:
+                self.frames[body].position = tuple(self.data.xpos[body])
+                self.frames[body].wxyz = tuple(self.data.xquat[body])
+        self._sent = poses
         if self.reframe or (self.view == "following the hand" and self.focus):
             self.reframe = False
             self._aim()

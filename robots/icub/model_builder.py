@@ -22,6 +22,7 @@ and this file's hash, so the URDF is only parsed on first use.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import pathlib
@@ -138,6 +139,14 @@ def _upper_body_urdf(urdf: pathlib.Path) -> tuple[str, dict[str, np.ndarray]]:
     extension = ET.SubElement(root, "mujoco")
     ET.SubElement(extension, "compiler", fusestatic="false", discardvisual="false", balanceinertia="true")
     return ET.tostring(root, encoding="unicode"), vertices
+
+
+@functools.lru_cache(maxsize=2)
+def link_meshes(model_name: str = constants.URDF_MODEL) -> dict[str, np.ndarray]:
+    """Each upper-body link's visual mesh from icub-models, as triangles (n, 3, 3) in the link's
+    frame: what a viewer draws in place of the link's collision shape."""
+    _, vertices = _upper_body_urdf(urdf_path(model_name))
+    return {link: points.reshape(-1, 3, 3) for link, points in vertices.items()}
 
 
 def build_xml(model_name: str = constants.URDF_MODEL) -> str:

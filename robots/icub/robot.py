@@ -77,5 +77,11 @@ class Icub(Robot):
             geom.contype, geom.conaffinity = 2, 1
         return robot
 
+    def visual_meshes(self) -> dict:
+        meshes = dict(model_builder.link_meshes(self.cfg.urdf_model))
+        if self.cfg.right_hand:
+            meshes.pop("r_hand")  # the five-finger hand replaces the official hand, mesh and all
+        return meshes
+
     def describe(self) -> dict:
         return {"name": self.name, "model": f"icub-models {self.cfg.urdf_model} (CC BY-SA 4.0)"}
