@@ -136,6 +136,8 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.keyboard.press("ArrowLeft")
             page.wait_for_function(f"() => document.body.innerText.includes('step {shown} of')", timeout=30000)
             assert "(looking back)" in page.inner_text("body")
+            _slider(page, "speed (x real time)", "0.1")  # a slow play: a loaded page still sees it playing
+            page.evaluate("document.activeElement.blur()")
             page.keyboard.press("Space")
             page.wait_for_function("() => document.body.innerText.includes('(playing)')", timeout=30000)
             page.keyboard.press("Space")
