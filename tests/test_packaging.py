@@ -1,5 +1,6 @@
 """`python -m farsa` from a checkout, an editable install and a wheel install."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -48,7 +49,8 @@ def test_from_a_wheel_install(tmp_path):
     assert installed.returncode == 0, installed.stderr
     assert (target / "farsa" / "conf" / "task" / "reach.yaml").is_file()
     assert (target / "farsa" / "conf" / "experiment" / "icub_reach_grasp.yaml").is_file()
-    for folder in ("farsa", "components", "robots"):  # every package of the checkout, found without a list
+    assert (target / "farsa" / "studies" / "massera2014" / "study.yaml").is_file()
+    for folder in ("farsa", "components", "robots", "studies"):  # every package of the checkout, found without a list
         for package in (ROOT / folder).rglob("__init__.py"):
             inside = package.parent.relative_to(ROOT / folder)
             assert (target / "farsa" / ("" if folder == "farsa" else folder) / inside / "__init__.py").is_file(), package
@@ -56,3 +58,6 @@ def test_from_a_wheel_install(tmp_path):
     assert str(target / "farsa" / "conf") in _where(tmp_path, env)
     result = run_farsa(COMPILE, cwd=tmp_path, env=env)
     assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr
+    listed = subprocess.run([sys.executable, "-m", "farsa.study", "massera2014", "--list"], capture_output=True, text=True,
+                            cwd=tmp_path, env={**os.environ, **env})
+    assert listed.returncode == 0 and "grasp-best-replication" in listed.stdout, listed.stderr

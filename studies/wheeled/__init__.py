@@ -1,0 +1,1 @@
+"""The wheeled examples (Khepera, e-puck, marXbot): the figures farsa recorded for them."""

@@ -1,0 +1,34 @@
+# The wheeled examples' figures as farsa recorded them (README: Wheeled robots), each with its budget.
+title: "The wheeled examples: FARSA's Khepera, e-puck and marXbot tasks on farsa"
+reference: README
+claims:
+  - id: phototaxis-under-the-lamp
+    source: "README, Wheeled robots; tests/test_wheeled.py: 8 generations take the champion under the lamp"
+    kind: at_least
+    reference: 30.0
+    reference_text: "> 30 % of steps (85 % at 20 generations)"
+    unit: "% of post-evaluation steps within 10 cm of the lamp"
+    measured: {match: {task.name: phototaxis}, figure: mean_near_fraction, scale: 100, take: highest}
+    budget: {generations: 8, replications: 1}
+  - id: obstacle-avoidance-speed
+    source: "README, Wheeled robots: 30 generations, the champion's mean phi 0.64"
+    kind: at_least
+    reference: 0.64
+    reference_text: "0.64"
+    unit: "post-evaluation mean phi, V (1 - sqrt dv)(1 - max IR)"
+    measured: {match: {task.name: obstacle_avoidance}, figure: mean_phi, take: highest}
+    budget: {generations: 30, replications: 1}
+  - id: aggregation-spread
+    source: "README, Wheeled robots: 40 generations gather the group to 0.12 m around its centroid"
+    kind: at_most
+    reference: 0.12
+    reference_text: "0.12 m"
+    unit: "m, the robots' mean final distance to their centroid"
+    measured: {match: {task.name: aggregation}, figure: mean_final_spread_m, take: lowest}
+    budget: {generations: 40, replications: 1}
+
+sweeps:
+  examples:
+    what: "phototaxis to 8 generations, three seeds"
+    overrides: [+robot=khepera, +task=phototaxis, algorithm.generations=8]
+    sweep: {seed: [1, 2, 3]}
