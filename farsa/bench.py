@@ -66,13 +66,14 @@ def evolved_population(experiment, run_dir=EVOLVED_REACH) -> np.ndarray:
     return params
 
 
-def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tuple[float, float, np.ndarray, float]:
+def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tuple[float, float, np.ndarray, float, float]:
     """(control steps per second, simulated seconds per second, the controls applied, the fraction
-    of the steps run; the rest ended early) of farsa, on random genomes unless `params` are given."""
+    of the steps run (the rest ended early), the summed fitness) of farsa, on random genomes unless
+    `params` are given."""
     if params is None:
         params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
     trials = experiment.training_trials(np.random.default_rng(1))
-    experiment.evaluate(params, trials)  # warm up: allocation, JIT
+    fitness = float(np.sum(experiment.evaluate(params, trials)[0]))  # and warm up: allocation, JIT
     wall = _measure(lambda: experiment.evaluate(params, trials), repeats)
     nominal = individuals * len(next(iter(trials.values()))) * experiment.task.trial_steps  # early-ended steps count as done
     recorded = []
@@ -82,7 +83,8 @@ def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tupl
             recorded.append(sim.ctrl.copy())
 
     experiment.evaluate(params, trials, observer=record_controls)
-    return nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), experiment.steps_run / nominal
+    return (nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), experiment.steps_run / nominal,
+            fitness)
 
 
 def _raw_stepping(experiment, nsim: int, threads: int, steps: int, controls=None):
@@ -189,7 +191,7 @@ def run(quick: bool, only: list[str] | None = None) -> list[dict]:
             # best of several: a kinematic evaluation takes a fraction of a second, and one is at the mercy of the load
             repeats = (3 if "kinematic" in case else 1) if quick else 2
             params = evolved_population(experiment) if case.endswith("+evolved") else None
-            steps_per_s, x_real_time, controls, steps_run = _farsa_rate(experiment, individuals, repeats, params)
+            steps_per_s, x_real_time, controls, steps_run, fitness = _farsa_rate(experiment, individuals, repeats, params)
             kinematic_only = ("engine.fused=",)  # the raw and loop baselines run MuJoCo physics of the same case
             physics = experiment if "dynamic" in case else compile_experiment(compose(
                 [o for o in cfg_overrides if not o.startswith(kinematic_only)] + ["engine=dynamic"]))
@@ -197,7 +199,7 @@ def run(quick: bool, only: list[str] | None = None) -> list[dict]:
             loop = _loop_rate(physics, 100 if quick else 400)
             row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
                    "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2),
-                   "steps_run": round(steps_run, 4)}
+                   "steps_run": round(steps_run, 4), "fitness": fitness}
             if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
                 row["ratio_vs_replay"] = _ratio_vs_replay(experiment, individuals, params, controls, threads, 3 if quick else 4)
             rows.append(row)
@@ -339,18 +341,20 @@ def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = 
              "x_real_time": round(rates["engine=warp"], 1), "ratio_vs_dynamic": round(rates["engine=warp"] / rates["engine=dynamic"], 3)}]
 
 
-# (what is compared, the case, its baseline, whether to show the steps it ran), each from the same run
+# (what is compared, the case, its baseline, whether to show the steps it ran, whether both evaluate the
+# same genomes on the same trials, so that their fitness differs only by rounding), each from the same run
 COMPARISONS = [
     ("Grasp trials of random genomes, ended once the ball is lost, against run to the end:",
-     "reach_grasp-dynamic+early-end", "reach_grasp-dynamic", True),
+     "reach_grasp-dynamic+early-end", "reach_grasp-dynamic", True, False),
     ("Grasp physics, 6 steps of 8.3 ms per control step against 10 of 5 ms (no early end in either):",
-     "reach_grasp-dynamic+6-substeps", "reach_grasp-dynamic", False),
+     "reach_grasp-dynamic+6-substeps", "reach_grasp-dynamic", False, False),
     ("Grasp physics with the forearm and wrist as capsules against their convex hulls (the default):",
-     "reach_grasp-dynamic+capsule-forearm", "reach_grasp-dynamic", False),
-    ("Reach trials in one compiled loop (engine.fused, the default) against farsa's step loop:",
-     "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False),
+     "reach_grasp-dynamic+capsule-forearm", "reach_grasp-dynamic", False, False),
+    ("Reach trials in one compiled loop (engine.fused, the default: SIMD lanes, farsa's exp and sincos, fused\n"
+     "multiply-adds) against farsa's step loop (numpy, the reference):",
+     "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False, True),
     ("Reach trials of an evolved population (generation 5000) against random genomes, both ended once the arm is still:",
-     "reach-kinematic+early-end+evolved", "reach-kinematic+early-end", True),
+     "reach-kinematic+early-end+evolved", "reach-kinematic+early-end", True, False),
 ]
 
 
@@ -374,13 +378,17 @@ def compare(rows: list[dict], old_path: str) -> list[str]:
 def comparisons(rows: list[dict]) -> list[str]:
     speed = {(row["case"], row["threads"]): row for row in rows}
     lines = []
-    for title, case, baseline, show_steps in COMPARISONS:
+    for title, case, baseline, show_steps, same_work in COMPARISONS:
         lines += ["", title]
         for (name, threads), row in speed.items():
             if name == case and (baseline, threads) in speed:
                 steps = f"{100 * row['steps_run']:.1f} % of the steps run, " if show_steps else ""
-                ratio = row["x_real_time"] / speed[baseline, threads]["x_real_time"]
-                lines.append(f"  {threads} thread(s): {steps}{ratio:.2f}x the rate")
+                other = speed[baseline, threads]
+                ratio = row["x_real_time"] / other["x_real_time"]
+                agree = ""
+                if same_work and "fitness" in row and "fitness" in other:
+                    agree = f", the summed fitness {abs(row['fitness'] - other['fitness']) / abs(other['fitness']):.1e} apart"
+                lines.append(f"  {threads} thread(s): {steps}{ratio:.2f}x the rate{agree}")
     return lines
 
 

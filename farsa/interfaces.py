@@ -54,15 +54,22 @@ kernel_function = numba.njit(cache=True, **KERNEL_OPTIONS)
 
 @dataclasses.dataclass(frozen=True)
 class Kernel:
-    """A component's batched work for one simulation, compiled: `function` is a numba function
-    (@kernel_function) called as function(b, ..., args) inside an engine's loop over simulations b
-    (each kind's `kernel` says the arguments), `args` a tuple of its arrays and numbers.
-    It must compute what the numpy method does, in the same order of operations. `sites`:
-    the site ids it reads, where it reads any (the loop keeps only those current)."""
+    """A component's batched work for a block of simulations, compiled: `function` is a numba
+    function (@kernel_function) called as function(lo, hi, ..., args) inside an engine's loop,
+    for the simulations lo <= b < hi at once (each kind's `kernel` says the other arguments).
+    Every array it is given or keeps is lane-major, simulations last ((n, nsim), (nsite, 3, nsim)),
+    and its loops run over b innermost, so that the compiler lays simulations across SIMD lanes;
+    farsa.lane_math has the exp and sine-cosine that such a loop needs. `args` is a tuple of its
+    arrays and numbers. It computes what the numpy method does, in the same order of operations
+    (exp and sincos within 2 ulp). A block's simulations may have ended: it computes them
+    anyway, the engine keeps their state. `sites`: the site ids it reads, where it reads any (the
+    loop keeps only those current). `group`: simulations come in runs of this many that share
+    the kernel's parameters (a genome's trials), and no block straddles two; 0: any."""
 
     function: Any
     args: tuple
     sites: tuple = ()
+    group: int = 0
 
 
 @dataclasses.dataclass
@@ -244,7 +251,8 @@ class Sensor(Device, abc.ABC):
         """Write this sensor's (rows, size) values, in [0, 1], into out."""
 
     def kernel(self) -> Kernel | None:
-        """`read` for simulation b: function(b, site_xpos, out (nsim, size), args) fills out[b]; None: none."""
+        """`read` for a block: function(lo, hi, site_xpos (nsite, 3, nsim), out (size, nsim), args) fills
+        out[:, lo:hi]; None: none."""
         return None
 
 
@@ -254,7 +262,8 @@ class Actuator(Device, abc.ABC):
         """Apply motor-neuron outputs, (rows, size) in [0, 1], to the simulations."""
 
     def kernel(self) -> Kernel | None:
-        """`write` for simulation b: function(b, command (nsim, size), ctrl (nsim, nu), args) applies command[b]; None: none."""
+        """`write` for a block: function(lo, hi, command (size, nsim), ctrl (nu, nsim), args) applies
+        command[:, lo:hi]; None: none."""
         return None
 
 
@@ -400,9 +409,9 @@ class Network(Component, abc.ABC):
         return np.zeros(0)
 
     def kernel(self) -> Kernel | None:
-        """After load: `step` for row b, function(b, inputs (rows, n_in), outputs (rows, n_out), args),
-        keeping its state in arrays of args; None: none. Whole arrays and an index, not row views:
-        a view made per call costs more than the arithmetic of a small network."""
+        """After load: `step` for a block of rows, function(lo, hi, inputs (n_in, rows), outputs (n_out,
+        rows), args), keeping its state in lane-major arrays of args; None: none. Whole arrays and
+        bounds, not views: a view made per call costs more than the arithmetic of a small network."""
         return None
 
     def neuron_labels(self) -> list[str]:
@@ -522,8 +531,9 @@ class Task(WorldPart, abc.ABC):
         return None
 
     def kernel(self) -> Kernel | None:
-        """After reset: `step` and `still_running` for one simulation, function(b, qpos, step,
-        args) -> whether it goes on; None: none (a task that records per step needs one to be fused)."""
+        """After reset: `step` and `still_running` for a block, function(lo, hi, qpos (nq, nsim), step,
+        going (nsim,) int64 flags, args) sets going[b] to 0 for each simulation that ends; None: none (a task that
+        records per step needs one to be fused)."""
         return None
 
     @abc.abstractmethod

@@ -1,10 +1,12 @@
 """The kinematic and dynamic engines, and early trial end."""
 
 import mujoco
+import numba
 import numpy as np
 import pytest
 
 import farsa
+from farsa import lane_math
 
 REACH = ["+robot=icub", "+task=reach", "task.trials=24"]
 
@@ -118,3 +120,23 @@ def test_a_persistent_batch_gives_the_same_figures_to_the_last_bit(task):
         results.append((per_trial, experiment.simulation.qpos.copy()))
     np.testing.assert_array_equal(results[0][0], results[1][0])
     np.testing.assert_array_equal(results[0][1], results[1][1])
+
+
+@numba.njit
+def _lane_math_over(x):
+    e, s, c = np.empty_like(x), np.empty_like(x), np.empty_like(x)
+    for i in range(x.shape[0]):
+        e[i] = lane_math.exp(x[i])
+        s[i], c[i] = lane_math.sincos(x[i])
+    return e, s, c
+
+
+def test_the_fused_loops_exp_and_sincos_are_libms_within_2_ulp():
+    rng = np.random.default_rng(3)
+    x = np.concatenate([rng.uniform(-60, 60, 200_000), np.arange(-40, 41) * np.pi / 4, [0.0, -0.0, 1e-300]])
+    e, s, c = _lane_math_over(x)
+    assert np.max(np.abs(e - np.exp(x)) / np.spacing(np.exp(x))) <= 2
+    for got, want in ((s, np.sin(x)), (c, np.cos(x))):  # absolute near a zero of the function, else in ulp
+        assert np.max(np.abs(got - want) / np.maximum(np.spacing(np.abs(want)), 2.3e-16)) <= 2
+    e, s, c = _lane_math_over(np.array([np.nan, -800.0, 800.0]))
+    assert np.isnan(e[0]) and 0 < e[1] < 1e-307 and 1e307 < e[2] < np.inf  # NaN stays NaN; saturates, never inf

@@ -57,13 +57,15 @@ class JointServo(PerJoint, Actuator):
         sim.ctrl[:, self.ctrl_ids] = self.target
 
     def servo_kernel(self, function, *extra) -> Kernel:
-        """A kernel of `function`(b, command, ctrl, args) whose args are the servo's and then `extra`."""
-        return Kernel(function, (self.target, self.ctrl_ids, self.low, self.high, self.max_step, *extra))
+        """A kernel of `function`(lo, hi, command, ctrl, args) whose args are the servo's (its targets
+        lane-major, (joints, nsim)) and then `extra`."""
+        return Kernel(function, (np.ascontiguousarray(self.target.T), self.ctrl_ids, self.low, self.high, self.max_step,
+                                 *extra))
 
 
 @kernel_function
 def apply_one(b, j, velocity_fraction, ctrl, target, ctrl_ids, low, high, max_step):  # pragma: no cover - compiled
-    """JointServo.apply for joint j of simulation b."""
-    moved = target[b, j] + velocity_fraction * max_step
-    target[b, j] = min(max(moved, low[j]), high[j])
-    ctrl[b, ctrl_ids[j]] = target[b, j]
+    """JointServo.apply for joint j of simulation b (lane-major target and ctrl)."""
+    moved = target[j, b] + velocity_fraction * max_step
+    target[j, b] = min(max(moved, low[j]), high[j])
+    ctrl[ctrl_ids[j], b] = target[j, b]

@@ -38,13 +38,14 @@ class JointAngle(JointServo):
         self.apply(sim, np.clip(speed, -1.0, 1.0))
 
     def kernel(self):
-        return self.servo_kernel(_write_one, self.gain, self.control_dt)
+        return self.servo_kernel(_write_lanes, self.gain, self.control_dt)
 
 
 @kernel_function
-def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
+def _write_lanes(lo, hi, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step, gain, control_dt = args
-    for j in range(command.shape[1]):
-        desired = low[j] + command[b, j] * (high[j] - low[j])
-        speed = gain * (desired - target[b, j]) * control_dt / max_step
-        apply_one(b, j, min(max(speed, -1.0), 1.0), ctrl, target, ctrl_ids, low, high, max_step)
+    for j in range(command.shape[0]):
+        for b in range(lo, hi):
+            desired = low[j] + command[j, b] * (high[j] - low[j])
+            speed = np.divide(gain * (desired - target[j, b]) * control_dt, max_step)
+            apply_one(b, j, min(max(speed, -1.0), 1.0), ctrl, target, ctrl_ids, low, high, max_step)

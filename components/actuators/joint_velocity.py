@@ -25,11 +25,12 @@ class JointVelocity(JointServo):
         self.apply(sim, 2.0 * command - 1.0)
 
     def kernel(self):
-        return self.servo_kernel(_write_one)
+        return self.servo_kernel(_write_lanes)
 
 
 @kernel_function
-def _write_one(b, command, ctrl, args):  # pragma: no cover - compiled
+def _write_lanes(lo, hi, command, ctrl, args):  # pragma: no cover - compiled
     target, ctrl_ids, low, high, max_step = args
-    for j in range(command.shape[1]):
-        apply_one(b, j, 2.0 * command[b, j] - 1.0, ctrl, target, ctrl_ids, low, high, max_step)
+    for j in range(command.shape[0]):
+        for b in range(lo, hi):
+            apply_one(b, j, 2.0 * command[j, b] - 1.0, ctrl, target, ctrl_ids, low, high, max_step)

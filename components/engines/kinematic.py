@@ -11,11 +11,16 @@ is about 25x faster than the same chain in batched numpy (3x3 matrix stacks) and
 faster than mujoco.batch's forward(), which also runs collision detection.
 
 Where the sensor, network, actuator and task each offer a kernel (the reach task does),
-`run_trials` runs each simulation's whole trial in one compiled loop (`fused`): no numpy
-temporaries between the parts, and a trial that ends early costs nothing after. Inside it only
-the sites the parts read are computed, each carried point-wise from its body to the world
-through frames turned so every hinge is about z (`_folded_chain`): 2x faster than the body
-frames, equal to them within 1e-15 m; every frame is recomputed once the trials end.
+`run_trials` runs the whole trials in one compiled loop (`fused`): no numpy temporaries between
+the parts. The simulations go in blocks of LANES, within one genome, in lockstep: every array is
+lane-major (simulations last) and every kernel loops over the block's simulations innermost, so
+the compiler lays them across SIMD lanes, with farsa.lane_math's exp and sincos (libm's calls
+would keep a loop scalar) and fused multiply-adds. A block runs until its last trial ends; a trial
+that has ended keeps its joints. Inside the loop only the sites the parts read are computed, each
+carried point-wise from its body to the world through frames turned so every hinge is about z
+(`_folded_chain`), equal to the body frames within 1e-15 m; every frame is recomputed once the
+trials end. Against farsa's step loop (numpy, `engine.fused=false`, the reference) the fitness
+agrees to rounding (tests/test_engines.py; the bench prints the difference).
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import mujoco
 import numba
 import numpy as np
 
+from farsa import lane_math
 from farsa.errors import FarsaError
 from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Engine, kernel_function
 from farsa.registry import register
@@ -127,8 +133,8 @@ class KinematicSimulation(ArraySimulation):
         self._forward(ids)
 
     def _site_paths(self, read: np.ndarray) -> tuple:
-        """(read, starts, bodies, start points, trig): each read site's bodies up to the world (or a mocap
-        body, whose frame is its own), as _sites_one walks them, and the site in its body's folded frame."""
+        """(read, starts, bodies, start points): each read site's bodies up to the world (or a mocap
+        body, whose frame is its own), as _sites_lanes walks them, and the site in its body's folded frame."""
         model, turn = self.model, self._folded[-1]
         starts, bodies, points = [0], [], []
         for site in read:
@@ -138,24 +144,33 @@ class KinematicSimulation(ArraySimulation):
                 bodies.append(body)
                 body = 0 if model.body_mocapid[body] >= 0 else model.body_parentid[body]
             starts.append(len(bodies))
-        trig = np.full((self.nsim, model.nbody, 3), np.nan)  # each hinge's last (angle, cos, sin); NaN: none yet
-        return (read, np.array(starts, dtype=np.int64), np.array(bodies, dtype=np.int64), np.array(points).reshape(-1, 3),
-                trig)
+        return read, np.array(starts, dtype=np.int64), np.array(bodies, dtype=np.int64), np.array(points).reshape(-1, 3)
 
     def run_trials(self, steps, sensor, network, actuator, task, inputs, outputs):
         if not self.fused or self.failed.any():
             return None
-        steps_run = np.zeros(self.nsim, dtype=np.int64)
         read = np.array(sorted({*sensor.sites, *task.sites}), dtype=np.int64)  # the sites kept current in the loop
+        group = next((k.group for k in (sensor, network, actuator, task) if k.group), self.nsim)
+        blocks = np.array([(lo, min(lo + LANES, start + group, self.nsim)) for start in range(0, self.nsim, group)
+                           for lo in range(start, min(start + group, self.nsim), LANES)], dtype=np.uint64)
+        lanes = {name: np.ascontiguousarray(np.moveaxis(array, 0, -1)) for name, array in
+                 (("qpos", self.qpos), ("qvel", self.qvel), ("ctrl", self.ctrl), ("mocap_pos", self.mocap_pos),
+                  ("site_xpos", self.site_xpos), ("inputs", inputs), ("outputs", outputs))}
+        # flags as int64, not bool: a thread's block then fills whole cache lines, which another's never shares
+        steps_run, going, failing = (np.zeros(self.nsim, dtype=np.int64) for _ in range(3))
+        corner = np.zeros((3, self.nsim))
         run = _trial_loop(sensor.function, network.function, actuator.function, task.function)
-        args = (steps, self.qpos, self.qvel, self.ctrl, self.mocap_pos, self.site_xpos, self.failed, self.servo_qpos,
-                self.servo_dof, self.control_dt, self._site_paths(read), self._folded, inputs, outputs, sensor.args,
-                network.args, actuator.args, task.args, steps_run)
+        args = (blocks, steps, lanes["qpos"], lanes["qvel"], lanes["ctrl"], lanes["mocap_pos"], lanes["site_xpos"], failing,
+                going, self.servo_qpos, self.servo_dof, self.control_dt, self._site_paths(read), self._folded, corner,
+                lanes["inputs"], lanes["outputs"], sensor.args, network.args, actuator.args, task.args, steps_run)
         if self.threads == 1:
             run(0, 1, *args)
         else:
             with concurrent.futures.ThreadPoolExecutor(self.threads) as pool:
                 list(pool.map(lambda first: run(first, self.threads, *args), range(self.threads)))
+        for name, array in (("qpos", self.qpos), ("qvel", self.qvel), ("ctrl", self.ctrl), ("inputs", inputs), ("outputs", outputs)):
+            array[...] = np.moveaxis(lanes[name], -1, 0)
+        self.failed |= failing.astype(bool)
         self._forward(None)  # every site, as the step loop leaves them
         return int(steps_run.sum())
 
@@ -167,34 +182,51 @@ def _forward_kinematics(qpos, mocap_pos, xpos, xmat, site_xpos, active, chain, s
             _forward_one(b, qpos, mocap_pos, xpos, xmat, site_xpos, chain, sites)
 
 
+LANES = 32  # simulations run in lockstep, across SIMD lanes
+
+
 @functools.lru_cache(maxsize=None)
 def _trial_loop(sense, think, act, goes_on):
-    """The trials of simulations first, first + stride, ..., as the step loop runs them (read, network,
-    write, step, task), compiled with these kernels inlined. Once a process for each set of kernels
-    (a few seconds; not cacheable, since the kernels are its constants); it holds no GIL, so threads
-    run it on interleaved simulations."""
+    """The trials of the blocks first, first + stride, ..., as the step loop runs them (read, network,
+    write, step, task), compiled with these kernels inlined. A block's simulations run in lockstep,
+    lane-major, until all have ended; one that has ended keeps its joints (and its steps run) while
+    the rest go on. Once a process for each set of kernels (a few seconds; not cacheable, since the
+    kernels are its constants); it holds no GIL, so threads run it on interleaved blocks."""
 
-    @numba.njit(nogil=True, error_model=KERNEL_OPTIONS["error_model"])
-    def run(first, stride, steps, qpos, qvel, ctrl, mocap_pos, site_xpos, failed, servo_qpos, servo_dof, control_dt, paths,
-            folded, inputs, outputs, sense_args, think_args, act_args, task_args, steps_run):  # pragma: no cover - compiled
-        for b in range(first, qpos.shape[0], stride):
+    @numba.njit(nogil=True, error_model=KERNEL_OPTIONS["error_model"], fastmath={"contract"})
+    def run(first, stride, blocks, steps, qpos, qvel, ctrl, mocap_pos, site_xpos, failed, going, servo_qpos, servo_dof,
+            control_dt, paths, folded, corner, inputs, outputs, sense_args, think_args, act_args, task_args,
+            steps_run):  # pragma: no cover - compiled
+        for n in range(first, blocks.shape[0], stride):
+            lo, hi = blocks[n, 0], blocks[n, 1]
+            for b in range(lo, hi):
+                going[b] = 1
             for step in range(steps):
-                sense(b, site_xpos, inputs, sense_args)
-                think(b, inputs, outputs, think_args)
-                act(b, outputs, ctrl, act_args)
+                sense(lo, hi, site_xpos, inputs, sense_args)
+                think(lo, hi, inputs, outputs, think_args)
+                act(lo, hi, outputs, ctrl, act_args)
                 for j in range(len(servo_qpos)):  # ideal servos: the angle is the target
-                    previous = qpos[b, servo_qpos[j]]
-                    qpos[b, servo_qpos[j]] = ctrl[b, j]
-                    qvel[b, servo_dof[j]] = (qpos[b, servo_qpos[j]] - previous) / control_dt
-                for j in range(qpos.shape[1]):
-                    if not np.isfinite(qpos[b, j]):
-                        failed[b] = True
-                if failed[b]:  # a NaN command ends only its own trial
-                    for j in range(qpos.shape[1]):
-                        qpos[b, j] = np.nan_to_num(qpos[b, j])
-                _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded)
-                steps_run[b] += 1
-                if failed[b] or not goes_on(b, qpos, step, task_args):
+                    q, d = servo_qpos[j], servo_dof[j]
+                    for b in range(lo, hi):
+                        previous = qpos[q, b]
+                        angle = ctrl[j, b] if going[b] != 0 else previous
+                        qpos[q, b] = angle
+                        qvel[d, b] = np.divide(angle - previous, control_dt) if going[b] != 0 else qvel[d, b]
+                for j in range(qpos.shape[0]):  # a NaN command ends only its own trial
+                    for b in range(lo, hi):
+                        angle = qpos[j, b]
+                        finite = np.isfinite(angle)
+                        failed[b] = failed[b] if finite else 1
+                        qpos[j, b] = angle if finite else np.nan_to_num(angle)
+                _sites_lanes(lo, hi, qpos, mocap_pos, site_xpos, paths, folded, corner)
+                for b in range(lo, hi):
+                    steps_run[b] += going[b]
+                    going[b] = 0 if failed[b] != 0 else going[b]
+                goes_on(lo, hi, qpos, step, going, task_args)
+                running = 0
+                for b in range(lo, hi):
+                    running |= going[b]
+                if running == 0:
                     break
 
     return run
@@ -220,32 +252,44 @@ def _folded_chain(model: mujoco.MjModel, rot: np.ndarray) -> tuple:
 
 
 @kernel_function
-def _sites_one(b, qpos, mocap_pos, site_xpos, paths, folded):  # pragma: no cover - compiled
-    """The world positions of simulation b's read sites (paths: _site_paths), without the body frames."""
-    read, starts, bodies, points, trig = paths
+def _sites_lanes(lo, hi, qpos, mocap_pos, site_xpos, paths, folded, w):  # pragma: no cover - compiled
+    """The world positions of the read sites (paths: _site_paths) of simulations lo..hi, without the
+    body frames; w (3, nsim): each simulation's point on its way up the chain."""
+    read, starts, bodies, points = paths
     place, shift, anchor, hinge, mocap, _ = folded
     for k in range(read.shape[0]):
-        w0, w1, w2 = points[k, 0], points[k, 1], points[k, 2]
+        for b in range(lo, hi):
+            w[0, b], w[1, b], w[2, b] = points[k, 0], points[k, 1], points[k, 2]
         for n in range(starts[k], starts[k + 1]):
             i = bodies[n]
-            if mocap[i] >= 0:  # a mocap body: placed at mocap_pos, turned as the model has it
-                x0 = mocap_pos[b, mocap[i], 0]
-                x1 = mocap_pos[b, mocap[i], 1]
-                x2 = mocap_pos[b, mocap[i], 2]
+            h, m = hinge[i], mocap[i]
+            turn = (place[i, 0, 0], place[i, 0, 1], place[i, 0, 2], place[i, 1, 0], place[i, 1, 1], place[i, 1, 2],
+                    place[i, 2, 0], place[i, 2, 1], place[i, 2, 2])  # read once, kept in registers
+            if h >= 0:  # each branch outside its loop over simulations, so that the loop vectorises
+                a0, a1, a2 = anchor[i, 0], anchor[i, 1], anchor[i, 2]
+                for b in range(lo, hi):
+                    w0, w1 = w[0, b] - a0, w[1, b] - a1
+                    si, co = lane_math.sincos(qpos[h, b])
+                    w[0, b], w[1, b], w[2, b] = co * w0 - si * w1, si * w0 + co * w1, w[2, b] - a2
+            if m >= 0:  # a mocap body: placed at mocap_pos, turned as the model has it
+                for b in range(lo, hi):
+                    _place(w, b, mocap_pos[m, 0, b], mocap_pos[m, 1, b], mocap_pos[m, 2, b], turn)
             else:
                 x0, x1, x2 = shift[i, 0], shift[i, 1], shift[i, 2]
-            if hinge[i] >= 0:
-                w0, w1, w2 = w0 - anchor[i, 0], w1 - anchor[i, 1], w2 - anchor[i, 2]
-                angle = qpos[b, hinge[i]]
-                if angle != trig[b, i, 0]:  # a joint held still (at a limit, say) keeps its cosine and sine
-                    trig[b, i, 0], trig[b, i, 1], trig[b, i, 2] = angle, np.cos(angle), np.sin(angle)
-                co, si = trig[b, i, 1], trig[b, i, 2]
-                w0, w1 = co * w0 - si * w1, si * w0 + co * w1
-            w0, w1, w2 = (x0 + place[i, 0, 0] * w0 + place[i, 0, 1] * w1 + place[i, 0, 2] * w2,
-                          x1 + place[i, 1, 0] * w0 + place[i, 1, 1] * w1 + place[i, 1, 2] * w2,
-                          x2 + place[i, 2, 0] * w0 + place[i, 2, 1] * w1 + place[i, 2, 2] * w2)
+                for b in range(lo, hi):
+                    _place(w, b, x0, x1, x2, turn)
         s = read[k]
-        site_xpos[b, s, 0], site_xpos[b, s, 1], site_xpos[b, s, 2] = w0, w1, w2
+        for b in range(lo, hi):
+            site_xpos[s, 0, b], site_xpos[s, 1, b], site_xpos[s, 2, b] = w[0, b], w[1, b], w[2, b]
+
+
+@kernel_function
+def _place(w, b, x0, x1, x2, turn):  # pragma: no cover - compiled
+    """Simulation b's point w in its body's folded frame, carried to the parent's: x + turn w."""
+    w0, w1, w2 = w[0, b], w[1, b], w[2, b]
+    w[0, b] = x0 + turn[0] * w0 + turn[1] * w1 + turn[2] * w2
+    w[1, b] = x1 + turn[3] * w0 + turn[4] * w1 + turn[5] * w2
+    w[2, b] = x2 + turn[6] * w0 + turn[7] * w1 + turn[8] * w2
 
 
 @numba.njit(cache=True)

@@ -233,10 +233,11 @@ class Layered(NeuronClamps, Network):
         P, h = self.P, self.n_hidden
         params = np.zeros((P, h, 0)) if self.hidden_params is None else self.hidden_params.reshape(P, h, -1)
         w_in = self.w_in_hidden if h else np.zeros((P, self.n_in, 0))
-        hidden = self.hidden.reshape(P * self.T, h)  # views: the state stays the network's own
-        motor = self.motor.reshape(P * self.T, self.n_out)
-        return Kernel(_step_kernel(activate, self.n_in, h, self.n_out), (self.T, w_in, self.b_hidden.reshape(P, h), params, self.w_out,
-                                               self.b_out.reshape(P, self.n_out), hidden, motor))
+        hidden = np.ascontiguousarray(self.hidden.reshape(P * self.T, h).T)  # lane-major copies of the state
+        motor = np.ascontiguousarray(self.motor.reshape(P * self.T, self.n_out).T)
+        return Kernel(_step_kernel(activate, self.n_in, h, self.n_out), (self.T, w_in, self.b_hidden.reshape(P, h), params,
+                                                                         self.w_out, self.b_out.reshape(P, self.n_out), hidden,
+                                                                         motor), group=self.T)
 
     def connections(self, row: int = 0) -> list[tuple[str, str, float | None]]:
         found = []
@@ -338,27 +339,30 @@ class Layered(NeuronClamps, Network):
 
 @functools.lru_cache(maxsize=None)
 def _step_kernel(activate, inputs: int, hidden_size: int, outputs: int):
-    """Layered.step for one row b, with this hidden neuron and these layer sizes (one compiled
-    function each: constant sizes let the compiler unroll the sums, measured 1.1x the network)."""
+    """Layered.step for the rows lo..hi of one genome (the engine's blocks never straddle two), with
+    this hidden neuron and these layer sizes (one compiled function each: constant sizes let the
+    compiler unroll the sums, measured 1.1x the network)."""
 
     @numba.njit(**KERNEL_OPTIONS)  # as kernel_function, uncached: one per neuron and sizes
-    def step(b, x, out, args):  # pragma: no cover - compiled
+    def step(lo, hi, x, out, args):  # pragma: no cover - compiled
         copies, w_in, b_hidden, params, w_out, b_out, hidden, motor = args
-        p = b // copies
+        p = np.int64(lo) // copies
         for j in range(hidden_size):
-            net = 0.0
-            for i in range(inputs):
-                net += x[b, i] * w_in[p, i, j]
-            hidden[b, j] = activate(net + b_hidden[p, j], hidden[b, j], params, p, j)
-        for k in range(outputs):
-            net = 0.0
-            if hidden_size:  # a constant: the compiler keeps one of the two sums
-                for j in range(hidden_size):
-                    net += hidden[b, j] * w_out[p, j, k]
-            else:
+            for b in range(lo, hi):
+                net = 0.0
                 for i in range(inputs):
-                    net += x[b, i] * w_out[p, i, k]
-            out[b, k] = logistic_one(net + b_out[p, k])
-            motor[b, k] = out[b, k]
+                    net += x[i, b] * w_in[p, i, j]
+                hidden[j, b] = activate(net + b_hidden[p, j], hidden[j, b], params, p, j)
+        for k in range(outputs):
+            for b in range(lo, hi):
+                net = 0.0
+                if hidden_size:  # a constant: the compiler keeps one of the two sums
+                    for j in range(hidden_size):
+                        net += hidden[j, b] * w_out[p, j, k]
+                else:
+                    for i in range(inputs):
+                        net += x[i, b] * w_out[p, i, k]
+                out[k, b] = logistic_one(net + b_out[p, k])
+                motor[k, b] = out[k, b]
 
     return step

@@ -3,6 +3,7 @@ o = exp(-net^2). A unit answers to a band of net input, not a half-line."""
 
 import numpy as np
 
+from farsa import lane_math
 from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
@@ -18,4 +19,4 @@ class Gaussian(Neuron):
 
 @kernel_function
 def _activate_one(net, previous, params, p, j):  # pragma: no cover - compiled
-    return np.exp(-net * net)
+    return lane_math.exp(-net * net)

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from farsa import lane_math
 from farsa.interfaces import Neuron, kernel_function
 from farsa.registry import register
 
@@ -13,7 +14,7 @@ def logistic(z: np.ndarray) -> np.ndarray:
 
 @kernel_function
 def logistic_one(z):  # pragma: no cover - compiled
-    return 1.0 / (1.0 + np.exp(-min(max(z, -60.0), 60.0)))
+    return np.divide(1.0, 1.0 + lane_math.exp(-min(max(z, -60.0), 60.0)))  # np.divide: "/" branches on a zero divisor
 
 
 @kernel_function

@@ -70,7 +70,7 @@ class RelativePosition(Sensor):
     def kernel(self) -> Kernel:
         origin = -1 if self.origin_id is None else self.origin_id
         base = np.zeros(3) if self.origin_id is not None else self.base
-        return Kernel(_read_one, (self.point_id, origin, base, self.low, self.scale),
+        return Kernel(_read_lanes, (self.point_id, origin, base, self.low, self.scale),
                       sites=(self.point_id,) if origin < 0 else (self.point_id, origin))
 
     def describe(self) -> dict:
@@ -79,9 +79,14 @@ class RelativePosition(Sensor):
 
 
 @kernel_function
-def _read_one(b, site_xpos, out, args):  # pragma: no cover - compiled
+def _read_lanes(lo, hi, site_xpos, out, args):  # pragma: no cover - compiled
     point, origin, base, low, scale = args
     for axis in range(3):
-        start = base[axis] if origin < 0 else site_xpos[b, origin, axis]
-        value = (site_xpos[b, point, axis] - start - low[axis]) * scale[axis]
-        out[b, axis] = min(max(value, 0.0), 1.0)
+        if origin < 0:
+            for b in range(lo, hi):
+                value = (site_xpos[point, axis, b] - base[axis] - low[axis]) * scale[axis]
+                out[axis, b] = min(max(value, 0.0), 1.0)
+        else:
+            for b in range(lo, hi):
+                value = (site_xpos[point, axis, b] - site_xpos[origin, axis, b] - low[axis]) * scale[axis]
+                out[axis, b] = min(max(value, 0.0), 1.0)

@@ -213,8 +213,8 @@ class Reach(Task):
 
     def kernel(self) -> Kernel:
         """still_running for one simulation (reaching records nothing per step)."""
-        return Kernel(_still_running_one, (self.settle_steps, self.settle_qpos, self.settle_limit, self.still_for,
-                                           self.previous))
+        return Kernel(_still_running_lanes, (self.settle_steps, self.settle_qpos, self.settle_limit, self.still_for,
+                                             np.ascontiguousarray(self.previous.T), np.zeros(len(self.still_for))))
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         """Per-simulation fitness (eq. 2 terms) and the final distances."""
@@ -280,16 +280,20 @@ class Reach(Task):
 
 
 @kernel_function
-def _still_running_one(b, qpos, step, args):  # pragma: no cover - compiled
-    settle_steps, settle_qpos, limit, still_for, previous = args
+def _still_running_lanes(lo, hi, qpos, step, going, args):  # pragma: no cover - compiled
+    settle_steps, settle_qpos, limit, still_for, previous, moved = args  # previous: (joints, nsim)
     if settle_steps <= 0:
-        return True
-    moved = 0.0
+        return
+    for b in range(lo, hi):
+        moved[b] = 0.0
     for j in range(settle_qpos.shape[0]):
-        moved = max(moved, abs(qpos[b, settle_qpos[j]] - previous[b, j]))
-        previous[b, j] = qpos[b, settle_qpos[j]]
-    still_for[b] = still_for[b] + 1 if moved < limit else 0
-    return still_for[b] < settle_steps
+        q = settle_qpos[j]
+        for b in range(lo, hi):
+            moved[b] = max(moved[b], abs(qpos[q, b] - previous[j, b]))
+            previous[j, b] = qpos[q, b]
+    for b in range(lo, hi):
+        still_for[b] = still_for[b] + 1 if moved[b] < limit else 0
+        going[b] = going[b] if still_for[b] < settle_steps else 0
 
 
 def jacobian_transpose_servo(experiment, site: int, mocap: int, gain: float = 30.0):
