@@ -89,8 +89,13 @@ def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tupl
 
 def _raw_stepping(experiment, nsim: int, threads: int, steps: int, controls=None):
     """(a function that runs plain mujoco.batch stepping, the control steps it runs): a constant
-    control (the start posture), or `controls` (nsim, steps, nu) replayed."""
-    batch = mujoco.batch.Batch(experiment.model, nsim=nsim, nthread=threads)
+    control (the start posture), or `controls` (nsim, steps, nu) replayed as farsa's dynamic engine
+    steps its batch (persistent or not, each control step ended on the velocity stage), so that only
+    farsa's sensors, network, actuators and checks differ."""
+    engine = experiment.cfg.engine
+    replay = controls is not None and engine.name == "dynamic"
+    batch = mujoco.batch.Batch(experiment.model, nsim=nsim, nthread=threads, persistent=bool(replay and engine.persistent))
+    stage = {"stage": mujoco.mjtStage.mjSTAGE_VEL} if replay else {}
     qpos, ctrl = batch.bind("qpos"), batch.bind("ctrl")
     substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
     if controls is not None:
@@ -103,7 +108,7 @@ def _raw_stepping(experiment, nsim: int, threads: int, steps: int, controls=None
         for step in range(steps):
             if controls is not None:
                 ctrl[:] = controls[:, step]
-            batch.step(nstep=substeps)
+            batch.step(nstep=substeps, **stage)
 
     return run, nsim * steps
 
