@@ -86,22 +86,22 @@ def read_inputs(paths: list[str]) -> tuple[list[Run], list[dict]]:
     return runs, bench
 
 
-def _measure(spec: dict, runs: list[Run], bench: list[dict]) -> tuple[float | None, list[str], list[Run]]:
+def _measure(spec: dict, runs: list[Run], bench: list[dict]) -> tuple[float | None, list[str], Run | None]:
     """(the figure, where it comes from, the runs behind it) for a claim's `measured` or `against`."""
     figure = spec["figure"]
     if "bench" in spec:
         rows = [r for r in bench if r["case"] == spec["bench"] and r.get("threads") == spec.get("threads", 1)]
         if not rows:
-            return None, [], []
-        return max(float(r[figure]) for r in rows), [f"bench {spec['bench']}, {spec.get('threads', 1)} thread"], []
+            return None, [], None
+        return max(float(r[figure]) for r in rows), [f"bench {spec['bench']}, {spec.get('threads', 1)} thread"], None
     matching = [r for r in runs if r.post and figure in r.post
                 and all(r.config.get(key) == value for key, value in spec["match"].items())]
     if not matching:
-        return None, [], []
+        return None, [], None
     scale = float(spec.get("scale", 1.0))
     pick = max if spec.get("take", "highest") == "highest" else min
     chosen = pick(matching, key=lambda r: r.post[figure])
-    return float(chosen.post[figure]) * scale, [r.label for r in matching], [chosen]
+    return float(chosen.post[figure]) * scale, [r.label for r in matching], chosen
 
 
 def judge(claim: dict, runs: list[Run], bench: list[dict]) -> dict:
@@ -125,15 +125,14 @@ def judge(claim: dict, runs: list[Run], bench: list[dict]) -> dict:
     else:
         raise FarsaError(f"study claim {claim['id']}: kind '{kind}' is none of at_least, at_most, above, within")
     if chosen:
-        row["chosen"] = chosen[0].label
+        row["chosen"] = chosen.label
     if chosen and claim.get("also"):
-        row["also"] = {name: chosen[0].post.get(name) for name in claim["also"]}
+        row["also"] = {name: chosen.post.get(name) for name in claim["also"]}
     if passed:
         return row | {"verdict": "pass"}
     budget = claim.get("budget", {}).get("generations")
-    behind = [r for r in runs if r in chosen and budget and r.generations < budget]
-    if behind:
-        return row | {"verdict": f"short so far (gen {behind[0].generations} of {budget})"}
+    if chosen and budget and chosen.generations < budget:
+        return row | {"verdict": f"short so far (gen {chosen.generations} of {budget})"}
     return row | {"verdict": "falls short"}
 
 

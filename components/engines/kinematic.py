@@ -210,14 +210,10 @@ def _trial_loop(sense, think, act, goes_on):
                     for b in range(lo, hi):
                         previous = qpos[q, b]
                         angle = ctrl[j, b] if going[b] != 0 else previous
-                        qpos[q, b] = angle
-                        qvel[d, b] = np.divide(angle - previous, control_dt) if going[b] != 0 else qvel[d, b]
-                for j in range(qpos.shape[0]):  # a NaN command ends only its own trial
-                    for b in range(lo, hi):
-                        angle = qpos[j, b]
-                        finite = np.isfinite(angle)
+                        finite = np.isfinite(angle)  # a NaN command ends only its own trial; no other joint moves
                         failed[b] = failed[b] if finite else 1
-                        qpos[j, b] = angle if finite else np.nan_to_num(angle)
+                        qpos[q, b] = angle if finite else np.nan_to_num(angle)
+                        qvel[d, b] = np.divide(angle - previous, control_dt) if going[b] != 0 else qvel[d, b]
                 _sites_lanes(lo, hi, qpos, mocap_pos, site_xpos, paths, folded, corner)
                 for b in range(lo, hi):
                     steps_run[b] += going[b]
