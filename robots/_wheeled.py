@@ -10,6 +10,8 @@ y left, z up; angles are counter-clockwise from the front, in degrees.
 from __future__ import annotations
 
 import dataclasses
+import pathlib
+import sys
 from typing import List, Optional, Tuple
 
 import numpy as np
@@ -104,5 +106,8 @@ class WheeledRobot(Robot):
 
     def describe(self) -> dict:
         b = self.body
-        return {"name": self.name, "model": f"dm_control MJCF, dimensions in robots/{self.name}/README.md", "diameter_m": 2 * b.radius, "mass_kg": b.mass, "wheel_radius_m": b.wheel_radius,
+        module = sys.modules[type(self).__module__].__file__
+        readme = pathlib.Path(module).with_name("README.md")  # a robot's folder gives its sources there
+        where = f"robots/{self.name}/README.md" if readme.is_file() else "robots/" + module.split("robots/")[-1]
+        return {"name": self.name, "model": f"dm_control MJCF, dimensions in {where}", "diameter_m": 2 * b.radius, "mass_kg": b.mass, "wheel_radius_m": b.wheel_radius,
                 "wheel_base_m": b.wheel_base, "ir_sensors": len(b.ir_angles), "ground_sensors": len(b.ground_sensors)}

@@ -1,4 +1,4 @@
-"""README's "Adding a component": its examples, written into a copy of the checkout, run as printed.
+"""The tutorial "Adding a sensor, a task, a network, an engine" (docs/tutorials/adding-a-component.md): its examples, written into a copy of the checkout, run as printed.
 
 Each example block starts with a comment naming its file (components/... or conf/...);
 only those files are added: nothing in farsa/ or pyproject.toml changes.
@@ -16,8 +16,8 @@ BLOCK = re.compile(r"```(?:python|yaml)\n# ((?:components|conf)/\S+\.(?:py|yaml)
 
 
 def examples() -> dict[str, str]:
-    section = (ROOT / "README.md").read_text().split("## Adding a component", 1)[1].split("\n## ", 1)[0]
-    return {path: text for path, text in BLOCK.findall(section)}
+    page = (ROOT / "docs" / "tutorials" / "adding-a-component.md").read_text()
+    return {path: text for path, text in BLOCK.findall(page)}
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +31,7 @@ def checkout(tmp_path_factory):
     return where
 
 
-def test_the_readme_shows_a_sensor_a_task_a_network_and_an_engine():
+def test_the_tutorial_shows_a_sensor_a_task_a_network_and_an_engine():
     assert sorted(examples()) == ["components/engines/serial.py", "components/networks/perceptron.py",
                                   "components/sensors/joint_speed.py", "components/tasks/raise_hand.py",
                                   "conf/engine/serial.yaml", "conf/network/perceptron.yaml", "conf/task/raise_hand.yaml"]
