@@ -162,7 +162,7 @@ CASES = {
     "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false"], 40),
     # a trial ends once its ball is lost (off the table or out of reach)
     "reach_grasp-dynamic+early-end": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
-    # the grasp physics at 6 steps of 8.3 ms per 50 ms control step instead of 10 of 5 ms (README: what holds)
+    # the grasp physics at 6 steps of 8.3 ms per 50 ms control step instead of 10 of 5 ms (docs: studies/massera2014.md)
     "reach_grasp-dynamic+6-substeps": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
                                         "engine.substeps=6"], 40),
     # the forearm and wrist as fitted capsules instead of their meshes' convex hulls (the pinch model's shapes)

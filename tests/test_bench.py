@@ -1,4 +1,4 @@
-"""`python -m farsa.bench --quick`: valid JSON rows, and the relations the README states between them."""
+"""`python -m farsa.bench --quick`: valid JSON rows, and the relations the docs state between them (concepts/engines.md)."""
 
 import importlib.util
 import json

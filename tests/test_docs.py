@@ -118,6 +118,14 @@ def _run_console(step: Step, cwd: pathlib.Path, env: dict, page: str) -> None:
 def test_the_tutorial_runs_as_printed(page, tmp_path):
     cwd = _checkout(tmp_path / "checkout")
     env = _environment(tmp_path / "home")
+    try:
+        _run_page(page, cwd, env)
+    finally:
+        if "$ ray start" in page.read_text():  # a failed page leaves no cluster behind
+            subprocess.run(["ray", "stop", "--force"], cwd=cwd, env=env, capture_output=True, timeout=120)
+
+
+def _run_page(page: pathlib.Path, cwd: pathlib.Path, env: dict) -> None:
     for step in steps(page):
         if step.kind == "file":
             target = cwd / step.path

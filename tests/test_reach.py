@@ -62,10 +62,10 @@ def test_crowding_subset_is_spread_out(reach_experiment):
         return d[np.triu_indices(len(p), 1)].min()
 
     random_gaps = [min_gap(points[np.random.default_rng(s).choice(len(points), 400, replace=False)]) for s in range(20)]
-    assert min_gap(chosen) > 5 * max(random_gaps) and min_gap(chosen) >= 0.042  # README: at least 42 mm apart
+    assert min_gap(chosen) > 5 * max(random_gaps) and min_gap(chosen) >= 0.042  # docs/studies/massera2014.md: at least 42 mm apart
     assert len(crowding_subset(points, 40)) == 40
     per_axis = points[crowding_subset(points, 400, "per_axis")]  # the paper's own measure
-    assert np.median(random_gaps) <= min_gap(per_axis) < 0.003  # README: a pair 2 mm apart, no better than random
+    assert np.median(random_gaps) <= min_gap(per_axis) < 0.003  # docs/studies/massera2014.md: a pair 2 mm apart, no better than random
 
 
 def test_fitness_is_equation_2_and_incremental_threshold():

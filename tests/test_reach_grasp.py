@@ -58,7 +58,7 @@ def test_15_sensors_10_actuators_and_the_frozen_reflex(grasp_experiment):
     assert layers["sensors"]["size"] == 15 and layers["motors"]["size"] == 10
     assert layers["hidden"] == {"layer": "hidden", "size": 7, "neuron": "leaky_integrator"}
     assert graph["network"]["circuits"][0]["frozen_weights"] == 4 and graph["network"]["circuits"][0]["frozen_biases"] == 2
-    assert grasp_experiment.num_parameters == 15 * 7 + 7 + 7 + 7 * 10 + 10  # 199, see README
+    assert grasp_experiment.num_parameters == 15 * 7 + 7 + 7 + 7 * 10 + 10  # 199, see docs/studies/massera2014.md
 
 
 def test_frozen_weights_are_unchanged_after_3_generations():

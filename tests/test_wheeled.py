@@ -9,7 +9,7 @@ from farsa.errors import ConfigKeyError, FarsaError, MissingPartsError
 
 from conftest import ROOT, run_farsa
 
-# the GA the wheeled figures of the README were measured with: FARSA's schedule spends its
+# the GA the wheeled figures of docs/studies/wheeled.md were measured with: FARSA's schedule spends its
 # first 45 generations near a random search, longer than these short runs
 EARLIER_GA = ["algorithm.average_parent_fitness=false", "algorithm.initial_mutation_rate=0.05"]
 EXAMPLES = {

@@ -6,7 +6,7 @@ GPU). The components read and write host arrays as with engine=dynamic; each con
 uploads qpos, qvel, ctrl and mocap_pos and downloads the state the components read.
 Simulations not told to step are stepped with the rest and then put back (`set_state` on
 their worlds). The physics is float32, so it is not MuJoCo C's to the bit: a run's final
-candidates are re-tested and post-evaluated on engine=dynamic (README: Scaling out).
+candidates are re-tested and post-evaluated on engine=dynamic (docs: guides/scaling-out.md).
 `deterministic` turns on MuJoCo Warp's DeterminismType.ALL (sorted contacts, canonical
 constraint rows, order-invariant atomics), so that one GPU repeats its own results.
 """

@@ -13,7 +13,7 @@ its last checkpoint (a generation is checkpointed only once it is whole).
 
 Ray's control plane is not for open networks. farsa's own Ray (address null) listens on
 127.0.0.1 only (Ray's single-machine mode) with Ray's token authentication on; a cluster
-given by `address` is the user's, and must sit on a private network (README: Scaling out).
+given by `address` is the user's, and must sit on a private network (docs: guides/scaling-out.md).
 """
 
 from __future__ import annotations
@@ -81,6 +81,11 @@ class _Worker:
 CONNECT_TIMEOUT_S = 5.0
 
 
+# Ray >= 2.61 starts a cluster with token authentication: the token first, on every node
+START_ONE = ("start one with `ray get-auth-token --generate` and `ray start --head` (docs: tutorials/cluster.md), "
+             "or give evaluator.address=null for a local one")
+
+
 def _check_reachable(address: str) -> None:
     """A cluster's host:port must answer within seconds: Ray's own client waits for minutes on a dead one."""
     import socket
@@ -91,8 +96,8 @@ def _check_reachable(address: str) -> None:
     try:
         socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT_S).close()
     except OSError as err:
-        raise FarsaError(f"evaluator.address={address}: no Ray cluster answers there ({err.strerror or err}); start one "
-                         "with `ray start --head`, or give evaluator.address=null for a local one") from None
+        raise FarsaError(f"evaluator.address={address}: no Ray cluster answers there ({err.strerror or err}); "
+                         + START_ONE) from None
 
 
 def split(individuals: int, trials: int, workers: int) -> tuple[int, list[tuple[int, int]]]:
@@ -135,7 +140,7 @@ class RayEvaluator(Evaluator):
                          include_dashboard=False, configure_logging=False, log_to_driver=False)
             except ConnectionError as err:
                 raise FarsaError(f"evaluator.address={self.cfg.address}: no Ray cluster answers there ({err}); "
-                                 "start one with `ray start --head`, or give evaluator.address=null for a local one") from None
+                                 + START_ONE) from None
             self.started_ray = True
         remote = ray.remote(num_cpus=self.cfg.cpus_per_worker, max_restarts=self.cfg.restarts)(_Worker)
         config_yaml = resolved_yaml(experiment.cfg)

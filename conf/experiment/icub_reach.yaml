@@ -17,7 +17,7 @@ task:
     l_shoulder_pitch: [-74.4, -53.3, -32.2, -11.1]
     l_elbow: [33.2, 51.4, 69.6, 87.8]
 
-  # Choices the paper leaves open, all documented in README.md:
+  # Choices the paper leaves open, all documented in docs/studies/massera2014.md:
   # the joints move within the robot's own limits (iCubGenova01's URDF, in degrees), which hold
   # Table 1's angles with room to spare; clamping at Table 1's extremes instead left the targets
   # on the grid's faces hard to reach. Every trial starts at the grid's centre.

@@ -8,7 +8,7 @@ name: reach
 encoding: unsteady   # steady | unsteady
 incremental: false
 trials: 400          # a crowding-distance subset of the 2304 reachable targets
-crowding: euclidean  # euclidean (nearest neighbour) | per_axis (Deb's, as printed): see README
+crowding: euclidean  # euclidean (nearest neighbour) | per_axis (Deb's, as printed): see docs/studies/massera2014.md
 duration_s: 17.5
 control_hz: 25.0
 jitter_diameter: 0.02

@@ -6,7 +6,7 @@ claims:
     source: "section 4.2, Fig. 2: the best conditions reach 'close to optimal performance'"
     kind: at_least
     # Fig. 2 prints box plots, no figures; 90 % is our reading of 'close to optimal' (a
-    # Jacobian-transpose servo reaches 99.9 % of the targets: README, The reaching experiment)
+    # Jacobian-transpose servo reaches 99.9 % of the targets: docs/studies/massera2014.md, The reaching experiment)
     reference: 90.0
     reference_text: "close to optimal (read as >= 90 %)"
     unit: "% of 2304 targets within 5 cm"

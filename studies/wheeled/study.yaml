@@ -1,9 +1,9 @@
-# The wheeled examples' figures as farsa recorded them (README: Wheeled robots), each with its budget.
+# The wheeled examples' figures as farsa recorded them (docs/studies/wheeled.md), each with its budget.
 title: "The wheeled examples: FARSA's Khepera, e-puck and marXbot tasks on farsa"
-reference: README
+reference: docs/studies/wheeled.md
 claims:
   - id: phototaxis-under-the-lamp
-    source: "README, Wheeled robots; tests/test_wheeled.py: 8 generations take the champion under the lamp"
+    source: "docs/studies/wheeled.md; tests/test_wheeled.py: 8 generations take the champion under the lamp"
     kind: at_least
     reference: 30.0
     reference_text: "> 30 % of steps (85 % at 20 generations)"
@@ -11,7 +11,7 @@ claims:
     measured: {match: {task.name: phototaxis}, figure: mean_near_fraction, scale: 100, take: highest}
     budget: {generations: 8, replications: 1}
   - id: obstacle-avoidance-speed
-    source: "README, Wheeled robots: 30 generations, the champion's mean phi 0.64"
+    source: "docs/studies/wheeled.md: 30 generations, the champion's mean phi 0.64"
     kind: at_least
     reference: 0.64
     reference_text: "0.64"
@@ -19,7 +19,7 @@ claims:
     measured: {match: {task.name: obstacle_avoidance}, figure: mean_phi, take: highest}
     budget: {generations: 30, replications: 1}
   - id: aggregation-spread
-    source: "README, Wheeled robots: 40 generations gather the group to 0.12 m around its centroid"
+    source: "docs/studies/wheeled.md: 40 generations gather the group to 0.12 m around its centroid"
     kind: at_most
     reference: 0.12
     reference_text: "0.12 m"
