@@ -1,6 +1,8 @@
 """`python -m farsa.bench [--quick] [--out FILE] [--compare OLD.json]`: throughput, as ratios measured side by side.
 
-For each case it measures, in the same run:
+The cases are the studies' (`bench:` in each studies/NAME/study.yaml: their workloads, the
+comparisons between them, the budgets to time, and rows of their own). For each case it
+measures, in the same run:
 - farsa: a whole evaluation (sensors, network, actuators, engine) of a batch;
 - raw: mujoco.batch stepping of the same compiled model, same batch and threads, with a
   constant control (what MuJoCo alone costs);
@@ -16,7 +18,7 @@ same row of an earlier --out file (best made on the same machine): a regression 
 from __future__ import annotations
 
 import argparse
-import copy
+import importlib
 import json
 import os
 import pathlib
@@ -33,9 +35,8 @@ from . import compose
 from .errors import FarsaError, closest
 from .progress import duration
 
-PAPER_REACH_SIM_S = 5000 * 40 * 400 * 17.5  # generations x individuals x trials x seconds
-# an evolved population: the paper-budget reach run at generation 5000 (its arms settle later than random ones)
-EVOLVED_REACH = pathlib.Path(__file__).resolve().parents[1] / "outputs" / "long-runs" / "reach-unsteady-urdf-farsa-ga-seed1"
+ROOT = pathlib.Path(__file__).resolve().parents[1]  # a case's evolved population is a run dir in the checkout
+INDIVIDUALS = 40  # genomes per case: the paper's population
 
 
 def _measure(function, repeats: int) -> float:
@@ -60,7 +61,7 @@ def _measure_side_by_side(functions: dict, repeats: int) -> dict:
     return best
 
 
-def evolved_population(experiment, run_dir=EVOLVED_REACH) -> np.ndarray:
+def evolved_population(experiment, run_dir: pathlib.Path) -> np.ndarray:
     """The genomes a run's next generation evaluates (parents and offspring), as its checkpoint asks."""
     params, _ = experiment.make_algorithm().ask(checkpoint.load(run_dir)["algorithm"])
     return params
@@ -148,65 +149,57 @@ def _loop_rate(experiment, steps: int) -> float:
     return steps / _measure(run, 2)
 
 
-CASES = {
-    # name: (overrides, individuals); "+early-end": trials end once the arm is still, and the
-    # steps they skip count as done, since the results do not change (tests/test_engines.py)
-    "reach-kinematic": (["+robot=icub", "+task=reach", "engine=kinematic", "task.settle.steps=0"], 40),
-    "reach-kinematic+early-end": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
-    # the same trials for the 40 genomes of the paper-budget reach run's generation 5001 (EVOLVED_REACH)
-    "reach-kinematic+early-end+evolved": (["+robot=icub", "+task=reach", "engine=kinematic"], 40),
-    # the same, stepped by farsa's step loop (numpy between the parts) instead of one compiled loop per trial
-    "reach-kinematic+early-end+step-loop": (["+robot=icub", "+task=reach", "engine=kinematic", "engine.fused=false"], 40),
-    "reach-dynamic": (["+robot=icub", "+task=reach", "engine=dynamic", "task.settle.steps=0"], 40),
-    "reach-dynamic+early-end": (["+robot=icub", "+task=reach", "engine=dynamic"], 40),
-    "reach_grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false"], 40),
-    # a trial ends once its ball is lost (off the table or out of reach)
-    "reach_grasp-dynamic+early-end": (["+robot=icub", "+task=reach_grasp", "engine=dynamic"], 40),
-    # the grasp physics at 6 steps of 8.3 ms per 50 ms control step instead of 10 of 5 ms (docs: studies/massera2014.md)
-    "reach_grasp-dynamic+6-substeps": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
-                                        "engine.substeps=6"], 40),
-    # the forearm and wrist as fitted capsules instead of their meshes' convex hulls (the pinch model's shapes)
-    "reach_grasp-dynamic+capsule-forearm": (["+robot=icub", "+task=reach_grasp", "engine=dynamic", "task.end_lost_trials=false",
-                                             "robot.hull_links=[]"], 40),
-    # the wheeled examples, with their own trial counts
-    "discrimination-kinematic2d": (["+robot=khepera", "+task=discrimination"], 40),
-    "discrimination-dynamic": (["+robot=khepera", "+task=discrimination", "engine=dynamic"], 40),
-    "obstacle_avoidance-kinematic2d": (["+robot=epuck", "+task=obstacle_avoidance"], 40),
-    "aggregation-kinematic2d": (["+robot=marxbot", "+task=aggregation"], 40),
-}
+def _studies_bench() -> dict:
+    """Every study's `bench:` section (cases, ray, warp, comparisons, budgets, extras), merged in study order."""
+    from .study import load, studies
+
+    merged = {"cases": {}, "ray": {}, "warp": None, "comparisons": [], "budgets": [], "extras": []}
+    for name in studies():
+        section = load(name).get("bench") or {}
+        merged["cases"].update(section.get("cases") or {})
+        merged["ray"].update(section.get("ray") or {})
+        merged["warp"] = section.get("warp") or merged["warp"]
+        merged["comparisons"] += section.get("comparisons") or []
+        merged["budgets"] += section.get("budgets") or []
+        if section.get("extras"):
+            merged["extras"].append(f"farsa.studies.{name}.{section['extras']}")
+    return merged
+
+
+BENCH = _studies_bench()
+CASES = BENCH["cases"]  # name: {overrides, quick, full, evolved}; "+early-end" and the rest: see the study.yaml
 
 
 def run(quick: bool, only: list[str] | None = None) -> list[dict]:
     cores = os.cpu_count() or 1
     rows = []
-    for case, (overrides, individuals) in CASES.items():
+    for case, spec in CASES.items():
         if only and case not in only:
             continue
-        if case.endswith("+evolved") and not (EVOLVED_REACH / "checkpoint.npz").exists():
-            print(f"{case:<38} skipped: no snapshot at {EVOLVED_REACH} (run from a checkout)", flush=True)
+        evolved = ROOT / spec["evolved"] if spec.get("evolved") else None
+        if evolved and not (evolved / "checkpoint.npz").exists():
+            print(f"{case:<38} skipped: no snapshot at {evolved} (run from a checkout)", flush=True)
             continue
-        trials = (40 if quick else 400) if "kinematic" in case else (4 if quick else 40)
-        extra = [f"task.trials={trials}"] if case.startswith("reach-") else []
-        if quick:
-            extra += ["task.trial_steps=100"] if case.startswith("reach_grasp") else ["task.duration_s=4"]
+        extra = list(spec.get("quick" if quick else "full") or [])
         for threads in sorted({1, cores}):
-            cfg_overrides = overrides + extra + [f"engine.threads={threads}"]
+            cfg_overrides = list(spec["overrides"]) + extra + [f"engine.threads={threads}"]
             experiment = compile_experiment(compose(cfg_overrides))
-            nsim = individuals * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
+            nsim = INDIVIDUALS * len(next(iter(experiment.training_trials(np.random.default_rng(1)).values())))
+            dynamic = experiment.cfg.engine.name == "dynamic"
             # best of several: a kinematic evaluation takes a fraction of a second, and one is at the mercy of the load
-            repeats = (3 if "kinematic" in case else 1) if quick else 2
-            params = evolved_population(experiment) if case.endswith("+evolved") else None
-            steps_per_s, x_real_time, controls, steps_run, fitness = _farsa_rate(experiment, individuals, repeats, params)
+            repeats = (1 if dynamic else 3) if quick else 2
+            params = evolved_population(experiment, evolved) if evolved else None
+            steps_per_s, x_real_time, controls, steps_run, fitness = _farsa_rate(experiment, INDIVIDUALS, repeats, params)
             kinematic_only = ("engine.fused=",)  # the raw and loop baselines run MuJoCo physics of the same case
-            physics = experiment if "dynamic" in case else compile_experiment(compose(
+            physics = experiment if dynamic else compile_experiment(compose(
                 [o for o in cfg_overrides if not o.startswith(kinematic_only)] + ["engine=dynamic"]))
             raw = _raw_rate(physics, nsim, threads, 20 if quick else 60, repeats=2)
             loop = _loop_rate(physics, 100 if quick else 400)
             row = {"case": case, "batch": nsim, "threads": threads, "x_real_time": round(x_real_time, 1),
                    "ratio_vs_raw": round(steps_per_s / raw, 3), "ratio_vs_loop": round(steps_per_s / loop, 2),
                    "steps_run": round(steps_run, 4), "fitness": fitness}
-            if "dynamic" in case:  # the same physics as farsa's: only sensors, network and actuators differ
-                row["ratio_vs_replay"] = _ratio_vs_replay(experiment, individuals, params, controls, threads, 3 if quick else 4)
+            if dynamic:  # the same physics as farsa's: only sensors, network and actuators differ
+                row["ratio_vs_replay"] = _ratio_vs_replay(experiment, INDIVIDUALS, params, controls, threads, 3 if quick else 4)
             rows.append(row)
             print(_row(rows[-1]), flush=True)
     return rows
@@ -230,71 +223,6 @@ def _row(row: dict) -> str:
             f"{row['ratio_vs_raw']:>14.3f}{row['ratio_vs_loop']:>15.1f}{replay}")
 
 
-def grasp_contact_rate(threads: int) -> dict:
-    """x real time of 40 simulations holding the ball: the scripted grasp's lifted phase."""
-    experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", f"engine.threads={threads}"]))
-    trials = {"ball": experiment.task.ball_positions(np.random.default_rng(0), 40)}
-    sim = experiment.engine.start(experiment.model, 40, experiment.fields)  # the bench's own batch: its steps are timed
-    timing, step = [], sim.step
-
-    def timed(ids=None):
-        started = time.perf_counter()
-        step(ids)
-        timing.append(time.perf_counter() - started)
-
-    sim.step = timed
-    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials),
-                                        simulation=sim)
-    held = timing[200:300]  # the hand closed round the ball and lifting it
-    x_real_time = 40 * len(held) * experiment.control_dt / sum(held)
-    return {"case": "reach_grasp-contact", "batch": 40, "threads": threads, "x_real_time": round(x_real_time, 1),
-            "x_real_time_per_core": round(x_real_time / threads, 1), "held": int(details["success"].sum())}
-
-
-def grasp_physics_shares(threads: int) -> dict:
-    """What the contacts, and all constraints, cost a grasp step: the scripted grasp's own
-    controls for 40 balls replayed in raw mujoco.batch on the model as it is and with them
-    switched off. The as-is replay is farsa's trajectory, so it holds what farsa held."""
-    experiment = compile_experiment(compose(["+robot=icub", "+task=reach_grasp", "task.end_lost_trials=false",
-                                             f"engine.threads={threads}"]))
-    trials = {"ball": experiment.task.ball_positions(np.random.default_rng(0), 40)}
-    start, controls, tables = [], [], []
-
-    def record(step, sim, inputs, outputs):
-        if step < 0:
-            start.append(sim.qpos.copy())
-        else:  # what the actuators and the task (the table's removal) wrote for this step
-            controls.append(sim.ctrl.copy())
-            tables.append(sim.mocap_pos.copy())
-
-    experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials), observer=record)
-    ball_z = experiment.task.ball_qpos + 2
-    substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
-
-    def replay(disable: int) -> tuple[float, int]:
-        model = copy.copy(experiment.model)
-        model.opt.disableflags |= disable
-        batch = mujoco.batch.Batch(model, nsim=40, nthread=threads)
-        qpos, ctrl, mocap_pos = batch.bind("qpos"), batch.bind("ctrl"), batch.bind("mocap_pos")
-
-        def run():
-            batch.reset()
-            qpos[:] = start[0]
-            for control, table in zip(controls, tables):
-                ctrl[:], mocap_pos[:] = control, table
-                batch.step(nstep=substeps)
-
-        wall = _measure(run, 2)
-        return wall, int((qpos[:, ball_z] > start[0][:, ball_z] - experiment.task.cfg.success_drop).sum())
-
-    as_is, held = replay(0)
-    no_contacts, _ = replay(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    no_constraints, _ = replay(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
-    return {"case": "reach_grasp-physics-shares", "batch": 40, "threads": threads, "held_replayed": held,
-            "x_real_time": round(40 * len(controls) * experiment.control_dt / as_is, 1),
-            "ratio_no_contacts": round(as_is / no_contacts, 3), "ratio_no_constraints": round(as_is / no_constraints, 3)}
-
-
 def ray_overhead(quick: bool) -> list[dict]:
     """evaluator=ray with 2 workers on this machine against the local batch on 2 threads, on
     the same genomes and trials: what a cluster user pays per generation (startup not counted)."""
@@ -303,8 +231,8 @@ def ray_overhead(quick: bool) -> list[dict]:
     if importlib.util.find_spec("ray") is None:
         return []
     rows = []
-    for case, overrides in (("reach-kinematic", ["+robot=icub", "+task=reach", f"task.trials={40 if quick else 400}"]),
-                            ("reach_grasp-dynamic", ["+robot=icub", "+task=reach_grasp"] + (["task.trial_steps=100"] if quick else []))):
+    for case, base in BENCH["ray"].items():  # the case's workload on its preset's engine, with the case's quick or full trials
+        overrides = list(base) + list(CASES[case].get("quick" if quick else "full") or [])
         rates = {}
         for evaluator in ("local", "ray"):
             experiment = compile_experiment(compose(overrides + ["engine.threads=2", f"evaluator={evaluator}"]))
@@ -333,7 +261,9 @@ def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = 
         return []
     steps = trial_steps or (100 if quick else 300)
     individuals = individuals or (40 if quick else 400)  # 400: a population a GPU can fill
-    overrides = ["+robot=icub", "+task=reach_grasp", f"task.trial_steps={steps}"]
+    if not BENCH["warp"]:
+        return []
+    overrides = list(BENCH["warp"]) + [f"task.trial_steps={steps}"]
     rates = {}
     for engine in (["engine=dynamic", f"engine.threads={os.cpu_count() or 1}"], ["engine=warp"] + ([f"engine.device={device}"] if device else [])):
         experiment = compile_experiment(compose(overrides + engine))
@@ -344,23 +274,6 @@ def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = 
         rates[engine[0]] = individuals * len(next(iter(trials.values()))) * steps * experiment.control_dt / wall
     return [{"case": "reach_grasp-dynamic+warp", "batch": individuals * len(next(iter(trials.values()))), "device": device or "cuda:0",
              "x_real_time": round(rates["engine=warp"], 1), "ratio_vs_dynamic": round(rates["engine=warp"] / rates["engine=dynamic"], 3)}]
-
-
-# (what is compared, the case, its baseline, whether to show the steps it ran, whether both evaluate the
-# same genomes on the same trials, so that their fitness differs only by rounding), each from the same run
-COMPARISONS = [
-    ("Grasp trials of random genomes, ended once the ball is lost, against run to the end:",
-     "reach_grasp-dynamic+early-end", "reach_grasp-dynamic", True, False),
-    ("Grasp physics, 6 steps of 8.3 ms per control step against 10 of 5 ms (no early end in either):",
-     "reach_grasp-dynamic+6-substeps", "reach_grasp-dynamic", False, False),
-    ("Grasp physics with the forearm and wrist as capsules against their convex hulls (the default):",
-     "reach_grasp-dynamic+capsule-forearm", "reach_grasp-dynamic", False, False),
-    ("Reach trials in one compiled loop (engine.fused, the default: SIMD lanes, farsa's exp and sincos, fused\n"
-     "multiply-adds) against farsa's step loop (numpy, the reference):",
-     "reach-kinematic+early-end", "reach-kinematic+early-end+step-loop", False, True),
-    ("Reach trials of an evolved population (generation 5000) against random genomes, both ended once the arm is still:",
-     "reach-kinematic+early-end+evolved", "reach-kinematic+early-end", True, False),
-]
 
 
 def compare(rows: list[dict], old_path: str) -> list[str]:
@@ -383,7 +296,9 @@ def compare(rows: list[dict], old_path: str) -> list[str]:
 def comparisons(rows: list[dict]) -> list[str]:
     speed = {(row["case"], row["threads"]): row for row in rows}
     lines = []
-    for title, case, baseline, show_steps, same_work in COMPARISONS:
+    for each in BENCH["comparisons"]:  # the studies' own: a case against its baseline from the same run
+        title, case, baseline = each["title"], each["case"], each["baseline"]
+        show_steps, same_work = each.get("steps", False), each.get("same_work", False)
         lines += ["", title]
         for (name, threads), row in speed.items():
             if name == case and (baseline, threads) in speed:
@@ -398,10 +313,13 @@ def comparisons(rows: list[dict]) -> list[str]:
 
 
 def budget(rows: list[dict]) -> list[str]:
-    lines = ["", "The paper's full reaching replication (5000 generations x 40 individuals x 400 trials x 17.5 s):"]
-    for row in rows:
-        if row["case"].startswith("reach-"):
-            lines.append(f"  {row['case']:<38} {row['threads']} thread(s): {duration(PAPER_REACH_SIM_S / row['x_real_time'])}")
+    """How long each study's budget (`budgets:`, simulated seconds) takes at the rate of the rows it names."""
+    lines = []
+    for each in BENCH["budgets"]:
+        lines += ["", each["title"]]
+        for row in rows:
+            if row["case"].startswith(each["rows"]) and "ratio_vs_raw" in row:
+                lines.append(f"  {row['case']:<38} {row['threads']} thread(s): {duration(each['simulated_s'] / row['x_real_time'])}")
     return lines
 
 
@@ -429,17 +347,10 @@ def main(argv=None) -> int:
     if only:
         print("\n".join(comparisons(rows) + budget(rows) + (compare(rows, args.compare) if args.compare else [])))
         return _write(rows, args.out)
-    print("\nphysics while 40 hands hold the ball (scripted grasp, steps 200-300):")
-    for threads in [os.cpu_count() or 1] if args.quick else sorted({1, os.cpu_count() or 1}):
-        contact = grasp_contact_rate(threads)
-        rows.append(contact)
-        print(f"  {threads} thread(s): {contact['x_real_time']:,.0f}x real time, {contact['x_real_time_per_core']:,.0f}x per core"
-              f" ({contact['held']}/40 held)")
-    shares = grasp_physics_shares(os.cpu_count() or 1)
-    rows.append(shares)
-    print(f"\nthe scripted grasp's controls replayed in raw MuJoCo ({shares['held_replayed']}/40 held), {shares['threads']} thread(s):"
-          f" {shares['ratio_no_contacts']:.2f}x the rate without contacts, {shares['ratio_no_constraints']:.2f}x without any"
-          f" constraint (the ceiling of cheaper contacts)")
+    for module in BENCH["extras"]:  # a study's own rows, such as the grasp's held-ball physics
+        extra_rows, lines = importlib.import_module(module).rows(args.quick)
+        rows += extra_rows
+        print("\n".join(lines))
     ray_rows = ray_overhead(args.quick)
     if ray_rows:
         print("\nevaluator=ray, 2 workers on this machine, against the local batch on 2 threads (the same genomes and trials):")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib
 import importlib.resources
 import json
 import pathlib
@@ -37,6 +38,15 @@ def load(name: str) -> dict:
     if not path.is_file():
         raise FarsaError(f"no study '{name}'{closest(name, studies())}; the studies: {', '.join(studies())}")
     return yaml.safe_load(path.read_text())
+
+
+def analyses() -> dict:
+    """Each study's analysis commands (`analyses: {command: module}` in its study.yaml), by command."""
+    found = {}
+    for name in studies():
+        for command, module in (load(name).get("analyses") or {}).items():
+            found[command] = importlib.import_module(f"farsa.studies.{name}.{module}")
+    return found
 
 
 @dataclasses.dataclass

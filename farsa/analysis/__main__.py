@@ -1,6 +1,7 @@
 """`python -m farsa.analysis <command> ...`: pictures and tables from run logs.
 
-Each command writes its PNG, MP4 or markdown to --out (default: inside the run or sweep
+The framework's commands are here; a study adds its own (`analyses:` in its study.yaml: the
+paper's reach-accuracy and grasp-success are studies/massera2014's). Each command writes its PNG, MP4 or markdown to --out (default: inside the run or sweep
 dir, under analysis/) and prints the path.
 """
 
@@ -10,15 +11,15 @@ import argparse
 import sys
 
 from ..errors import FarsaError
-from . import fitness, grasp_success, lesion, neurons, reach_accuracy, video
+from ..study import analyses
+from . import fitness, lesion, neurons, video
 
 COMMANDS = {
     "fitness": fitness,
-    "reach-accuracy": reach_accuracy,
-    "grasp-success": grasp_success,
     "neurons": neurons,
     "replay": video,
     "lesion": lesion,
+    **analyses(),
 }
 
 

@@ -32,3 +32,11 @@ sweeps:
     what: "phototaxis to 8 generations, three seeds"
     overrides: [+robot=khepera, +task=phototaxis, algorithm.generations=8]
     sweep: {seed: [1, 2, 3]}
+
+# python -m farsa.bench: the wheeled examples, with their own trial counts
+bench:
+  cases:
+    discrimination-kinematic2d: {overrides: [+robot=khepera, +task=discrimination], quick: [task.duration_s=4]}
+    discrimination-dynamic: {overrides: [+robot=khepera, +task=discrimination, engine=dynamic], quick: [task.duration_s=4]}
+    obstacle_avoidance-kinematic2d: {overrides: [+robot=epuck, +task=obstacle_avoidance], quick: [task.duration_s=4]}
+    aggregation-kinematic2d: {overrides: [+robot=marxbot, +task=aggregation], quick: [task.duration_s=4]}

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import FarsaError
-from .plots import figure, headline, load_runs, output_path, save
+from farsa.errors import FarsaError
+from farsa.analysis.plots import figure, headline, load_runs, output_path, save
 
 COMPONENTS = {"D": "distance", "T": "touch", "O": "open", "C": "close", "Q": "fingers", "G": "lift"}
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import FarsaError
-from .plots import figure, headline, load_runs, output_path, save
+from farsa.errors import FarsaError
+from farsa.analysis.plots import figure, headline, load_runs, output_path, save
 
 
 def add_arguments(parser) -> None:
@@ -22,7 +22,7 @@ def label(cfg) -> str:
 
 
 def run(args) -> list:
-    from ..rerun import rebuild
+    from farsa.rerun import rebuild
 
     runs, where = load_runs(args.runs)
     done = [r for r in runs if r.post_evaluation and "distances_m" in r.post_evaluation]  # post-evaluated on targets
