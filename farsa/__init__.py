@@ -8,19 +8,16 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
-import pathlib
 import sys
 import warnings
 
-# conf/, components/ and robots/ sit beside farsa/ in a checkout; an install maps them to
-# farsa.conf, farsa.components and farsa.robots. In a plain checkout, find them here.
-_checkout = pathlib.Path(__file__).resolve().parent.parent
-for _folder in ("conf", "components", "robots"):
-    if (_checkout / _folder / "__init__.py").is_file() and not (pathlib.Path(__file__).parent / _folder).exists():
-        if str(_checkout) not in __path__:
-            __path__.append(str(_checkout))
-        break
+# conf/, components/, robots/ and studies/ sit beside farsa/ in a checkout; the install (pip install -e .
+# for a checkout) maps them to farsa.conf, farsa.components, farsa.robots and farsa.studies
+if importlib.util.find_spec("farsa.conf") is None:
+    raise ImportError("farsa is not installed: its conf/, components/, robots/ and studies/ are found only "
+                      'through the install; run pip install -e ".[test]" in the checkout')
 
 # dm_control probes for a display at import; headless machines need no warning about it
 warnings.filterwarnings("ignore", message=".*DISPLAY environment variable.*")

@@ -1,12 +1,14 @@
 import importlib.util
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+PACKAGED = ("conf", "components", "robots", "studies")  # beside farsa/ in a checkout, farsa.<name> installed
 
 # short trials keep end-to-end tests quick; the physics and the rules are the paper's
 QUICK = ["task.trials=12", "task.duration_s=4", "algorithm.generations=2"]
@@ -23,6 +25,17 @@ def _launcher(name: str, plugin: str):
 # sweeps through submitit's local launcher (the one Slurm's shares) and Hydra's Ray launcher (a local Ray)
 SUBMITIT = _launcher("submitit_local", "hydra_submitit_launcher")
 RAY_LAUNCHER = _launcher("ray", "hydra_ray_launcher")
+
+
+def copy_checkout(where: pathlib.Path) -> pathlib.Path:
+    """A copy of the checkout laid out as the install maps it: farsa/conf, farsa/components, ... are
+    links to conf/, components/, ... beside farsa/, so a file added to components/ is found, as in an
+    editable install of the copy (`python -m farsa` from there imports the copy's farsa)."""
+    for folder in ("farsa", *PACKAGED):
+        shutil.copytree(ROOT / folder, where / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    for folder in PACKAGED:
+        (where / "farsa" / folder).symlink_to(where / folder, target_is_directory=True)
+    return where
 
 
 def run_farsa(args, cwd, timeout=600, env=None):

@@ -5,12 +5,11 @@ only those files are added: nothing in farsa/ or pyproject.toml changes.
 """
 
 import re
-import shutil
 import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, run_farsa
+from conftest import ROOT, copy_checkout, run_farsa
 
 BLOCK = re.compile(r"```(?:python|yaml)\n# ((?:components|conf)/\S+\.(?:py|yaml))\n(.*?)```", re.S)
 
@@ -23,8 +22,7 @@ def examples() -> dict[str, str]:
 @pytest.fixture(scope="module")
 def checkout(tmp_path_factory):
     where = tmp_path_factory.mktemp("checkout")
-    for folder in ("farsa", "conf", "components", "robots"):
-        shutil.copytree(ROOT / folder, where / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    copy_checkout(where)
     for path, text in examples().items():
         assert not (where / path).exists(), f"{path} would replace a shipped file"
         (where / path).write_text(text)

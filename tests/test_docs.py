@@ -22,7 +22,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT
+from conftest import ROOT, copy_checkout
 
 DOCS = ROOT / "docs"
 BLOCK = re.compile(r"(?:<!-- test: stops after (\d+) s -->\s*\n)?```(\w+)[^\n]*\n(.*?)```", re.S)
@@ -79,8 +79,7 @@ def test_every_tutorial_has_something_to_run():
 
 
 def _checkout(where: pathlib.Path) -> pathlib.Path:
-    for folder in ("farsa", "conf", "components", "robots", "studies"):
-        shutil.copytree(ROOT / folder, where / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    copy_checkout(where)
     shutil.copytree(ROOT / "outputs" / "long-runs", where / "outputs" / "long-runs",
                     ignore=shutil.ignore_patterns("replays", "analysis", "workbench"))
     return where

@@ -6,7 +6,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, run_farsa
+from conftest import ROOT, copy_checkout, run_farsa
 
 COMPILE = ["+robot=icub", "+task=reach", "action=compile"]
 WHERE = "import farsa, farsa.conf, farsa.components, farsa.robots; print(farsa.__file__, farsa.conf.__file__)"
@@ -21,10 +21,17 @@ def _where(cwd, env=None):
     return out.stdout
 
 
-def test_from_a_plain_checkout(tmp_path):
+def test_a_plain_checkout_says_to_install_it(tmp_path):
     checkout = tmp_path / "checkout"
     for folder in ("farsa", "conf", "components", "robots"):
         shutil.copytree(ROOT / folder, checkout / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    # -S: no site-packages, so no install of farsa is found, as in a checkout that was never installed
+    out = subprocess.run([sys.executable, "-S", "-c", "import farsa"], cwd=checkout, capture_output=True, text=True)
+    assert out.returncode == 1 and 'farsa is not installed' in out.stderr and 'pip install -e' in out.stderr, out.stderr
+
+
+def test_a_copy_laid_out_as_the_install_runs_its_own_files(tmp_path):
+    checkout = copy_checkout(tmp_path / "checkout")
     assert str(checkout) in _where(checkout)
     result = run_farsa(COMPILE, cwd=checkout)
     assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr
@@ -35,6 +42,9 @@ def test_from_the_editable_install(tmp_path):
     assert str(ROOT / "farsa") in where and str(ROOT / "conf") in where
     result = run_farsa(COMPILE, cwd=tmp_path)
     assert result.returncode == 0 and "free parameters: 46" in result.stdout, result.stderr
+    # no path tricks: the checkout's root is not a package, so its setup.py is no farsa.setup
+    imported = subprocess.run([sys.executable, "-c", "import farsa.setup"], cwd=tmp_path, capture_output=True, text=True)
+    assert imported.returncode == 1 and "No module named 'farsa.setup'" in imported.stderr, imported.stderr
 
 
 @pytest.mark.slow
