@@ -164,15 +164,15 @@ class Experiment:
     def demonstrations(self, trials: dict, curriculum: dict | None = None):
         """What the task's teacher (Task.scripted_controller) commands at every step of every trial
         as it drives them: (inputs (N, n_in), targets (N, n_out)), for algorithm=backprop."""
-        teacher = self.task.scripted_controller(self, trials)
+        teacher = self.task.scripted_controller(trials, self.actuators)
         if teacher is None:
             raise FarsaError(f"task={self.task.name} has no teacher for algorithm=backprop (Task.scripted_controller)")
         if self.team.networks != 1:
             raise FarsaError(f"algorithm=backprop trains one network; task={self.task.name} evolves {self.team.networks}")
         inputs, targets = [], []
 
-        def controller(step, sensed):
-            taught = teacher(step, sensed)
+        def controller(step, sensed, sim):
+            taught = teacher(step, sensed, sim)
             inputs.append(sensed.copy())
             targets.append(np.array(taught, dtype=float))
             return taught

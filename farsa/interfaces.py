@@ -556,8 +556,11 @@ class Task(WorldPart, abc.ABC):
         """The curriculum after a generation scored fitness (P,), per_trial and details (P, T)."""
         return curriculum
 
-    def scripted_controller(self, experiment, trials: dict):
-        """A hand-written controller that does the task (tests, benchmarks), or None."""
+    def scripted_controller(self, trials: dict, actuators: list):
+        """A hand-written controller that does the task on these trials through these (bound)
+        actuators (tests, benchmarks, backprop's teacher), or None. A controller is called as
+        controller(step, inputs, sim) and returns the commands (rows, sum of the actuators' sizes),
+        in [0, 1]; `sim` is the Simulation being stepped, read-only. It knows the world from `bind`."""
         return None
 
 

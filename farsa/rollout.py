@@ -31,8 +31,9 @@ class Rollout:
         """Returns fitness per individual (P,), per trial (P, T), the task's details (each (P, T)),
         and the simulation steps run (early-ended ones not counted).
 
-        controller, if given, replaces the network: a callable from (step, sensor values
-        (rows, n_in)) to motor commands (rows, n_out); params then only gives the individual count (1).
+        controller, if given, replaces the network: controller(step, sensor values (rows, n_in), sim)
+        returns motor commands (rows, n_out), `sim` the batch being stepped (read it, never step it);
+        params then only gives the individual count (1).
         observer, if given, is called as observer(step, sim, inputs, outputs) once before
         the first step (step -1, outputs None) and after every step.
         """
@@ -79,7 +80,7 @@ class Rollout:
         for step in range(task.trial_steps):
             for sensor, sl in zip(self.sensors, self.sensor_slices):
                 sensor.read(sim, inputs[:, sl])
-            outputs = controller(step, inputs) if controller is not None else self.network.step_team(inputs)
+            outputs = controller(step, inputs, sim) if controller is not None else self.network.step_team(inputs)
             for actuator, sl in zip(self.actuators, self.actuator_slices):
                 actuator.write(sim, outputs[:, sl])
             sim.step(active)

@@ -94,7 +94,7 @@ def test_every_preset_runs_random_motors_and_genomes_with_readings_in_0_1(preset
     trials = short(experiment)
     seen = []
 
-    def random_motors(step, inputs):
+    def random_motors(step, inputs, sim):
         seen.append(inputs.copy())
         return np.random.default_rng(step).random((len(inputs), experiment.network.n_out))
 

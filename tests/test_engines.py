@@ -52,7 +52,7 @@ def test_kinematic_engine_refuses_a_task_with_contacts():
 
 @pytest.mark.parametrize("engine", ["kinematic", "dynamic"])
 def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
-    def restless(step, inputs):  # full speed, alternating direction: never still
+    def restless(step, inputs, sim):  # full speed, alternating direction: never still
         return np.full((len(inputs), 6), 1.0 if (step // 5) % 2 else 0.0)
 
     results = []
@@ -68,7 +68,7 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
 
 def test_early_end_stops_trials_that_settle():
     experiment = farsa.compile(farsa.compose(REACH + ["task.duration_s=3"]))
-    hold = lambda step, inputs: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
+    hold = lambda step, inputs, sim: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
     experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=hold)
     assert experiment.steps_run == 24 * 10  # 10 still steps, then every trial ended
 

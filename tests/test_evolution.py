@@ -279,7 +279,7 @@ REACH = ["+robot=icub", "+task=reach", "engine.threads=1"]
 def test_the_jacobian_transpose_teacher_reaches_every_target_it_is_given():
     experiment = farsa.compile(farsa.compose(REACH))
     trials = {"targets": experiment.task.reachable_targets[::8]}  # 288 of the 2304, across the grid
-    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials))
+    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(trials, experiment.actuators))
     assert np.mean(details["distance"][0] < 0.05) >= 0.99
 
 

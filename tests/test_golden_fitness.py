@@ -59,7 +59,7 @@ def per_trial_fitness(name: str) -> dict:
     trials = experiment.training_trials(np.random.default_rng(7))
     trace = _Trace()
     if name.endswith("scripted"):  # contacts, a closed hand and a lift: every grasp fitness term in play
-        controller = experiment.task.scripted_controller(experiment, trials)
+        controller = experiment.task.scripted_controller(trials, experiment.actuators)
         _, per_trial, details = experiment.evaluate(None, trials, controller=controller, observer=trace)
     else:
         _, per_trial, details = experiment.evaluate(_genomes(experiment), trials, observer=trace)

@@ -47,7 +47,7 @@ def test_palm_reaches_every_target_at_its_grid_posture():
                                               "engine=dynamic"]))
     targets = experiment.task.reachable_targets
     commands = _grid_commands(experiment, np.arange(len(targets)))
-    _, per_trial, details = experiment.evaluate(None, {"targets": targets}, controller=lambda step, x: commands)
+    _, per_trial, details = experiment.evaluate(None, {"targets": targets}, controller=lambda step, x, sim: commands)
     assert details["distance"].max() < 1e-3  # under dynamics, through the real actuators
     np.testing.assert_allclose(per_trial, 1.0, atol=0.03)
 
@@ -76,7 +76,7 @@ def test_fitness_is_equation_2_and_incremental_threshold():
     assert curriculum == {"threshold_m": pytest.approx(0.05)}
     start_palm = experiment.task.palm_positions(experiment.view, {j: np.array([v]) for j, v in task.cfg.posture.items()})[0]
     offsets = np.array([[0.0, 0.0, 0.03], [0.0, 0.08, 0.0], [0.2, 0.0, 0.0], [0.0, 0.0, 0.0]])
-    hold = lambda step, x: np.full((len(x), 6), 0.5)  # zero velocity: the palm stays put
+    hold = lambda step, x, sim: np.full((len(x), 6), 0.5)  # zero velocity: the palm stays put
     _, per_trial, details = experiment.evaluate(None, {"targets": start_palm + offsets}, controller=hold, curriculum=curriculum)
     distance = np.linalg.norm(offsets, axis=1)
     np.testing.assert_allclose(details["distance"][0], distance, atol=1e-6)
@@ -98,7 +98,7 @@ def test_unsteady_sensor_sees_palm_relative_offset(reach_experiment):
     palm = experiment.task.palm_positions(experiment.view, {j: np.array([v]) for j, v in experiment.task.cfg.posture.items()})[0]
     seen = []
 
-    def record(step, inputs):
+    def record(step, inputs, sim):
         seen.append(inputs.copy())
         return np.full((len(inputs), 6), 0.5)
 

@@ -9,7 +9,7 @@ import pytest
 from conftest import run_farsa
 
 import farsa
-from farsa.components.tasks.reach_grasp import COMPONENTS, fitness_components, scripted_grasp as scripted_controller
+from farsa.components.tasks.reach_grasp import COMPONENTS, fitness_components
 from farsa.runread import RunRecord
 
 HOLD_5_S = "task.hold_steps=100"  # 5 s without the table: creep only shows after a few seconds
@@ -25,6 +25,10 @@ def placements(task) -> np.ndarray:
     corners = [(0, 0)] + [(sx * 0.02, sy * 0.02) for sx in (-1, 1) for sy in (-1, 1)]
     return np.array([[x + dx, y + dy, task.cfg.table_top + task.cfg.ball_radius] for x, y in task.cfg.areas
                      for dx, dy in corners])
+
+
+def scripted_controller(experiment, balls):
+    return experiment.task.scripted_controller({"ball": balls}, experiment.actuators)
 
 
 def scripted_grasp(experiment, balls):

@@ -43,7 +43,7 @@ def drive(exp, trials, wheels, others=0.5, steps=None):
     """Run with constant wheel commands ([0, 1] each, per robot); returns the sensor rows of every step."""
     seen = []
 
-    def controller(step, inputs):
+    def controller(step, inputs, sim):
         seen.append(inputs.copy())
         out = np.full((len(inputs), exp.network.n_out), others)
         out[:, :2] = wheels
@@ -269,20 +269,20 @@ def test_the_marxbot_gripper_holds_another_robot(grip):
     trials = {"robots": np.array([[[-0.25, 0.0, 0.0], [0.05, 0.0, 0.0]]]), "props": np.zeros((1, 0, 2))}
     exp.task.trial_steps = 60
 
-    def push_then_pull(step, inputs):  # robot 0 drives into robot 1 for 3 s, then backs off for 3 s
+    def push_then_pull(step, inputs, sim):  # robot 0 drives into robot 1 for 3 s, then backs off for 3 s
         out = np.full((len(inputs), exp.network.n_out), 0.5)
         out[0, :2] = 0.8 if step < 30 else 0.2
         out[:, 2] = 1.0 if grip else 0.0
         if step == 30:
-            positions.append(exp.simulation.qpos[0, exp.task.root_adr[1]])
+            positions.append(sim.qpos[0, exp.task.root_adr[1]])
         return out
 
     positions = []
     drive_log = []
 
-    def logged(step, inputs):
+    def logged(step, inputs, sim):
         drive_log.append(inputs[:, columns(exp, "traction")].copy())
-        return push_then_pull(step, inputs)
+        return push_then_pull(step, inputs, sim)
 
     _, per_trial, _ = exp.evaluate(None, trials, controller=logged)
     pulled = positions[0] - exp.simulation.qpos[0, exp.task.root_adr[1]]  # how far robot 1 came back with robot 0

@@ -148,6 +148,7 @@ class Reach(Task):
         body.add("site", name="target", type="sphere", size=[0.01], rgba=[1, 0.2, 0.2, 0.6])
 
     def bind(self, world) -> None:
+        self.world = world  # the scripted controller's look-ups
         model = world.model
         self.hand_site = model.site(world.qualified(self.cfg.hand_site)).id
         self.target_site = model.site("target").id
@@ -242,13 +243,13 @@ class Reach(Task):
         distance = np.where(details["unstable"], 1.0, np.nan_to_num(details["distance"], nan=1.0))
         return {"fitness": per_trial.mean(axis=1), "worst_distance": -distance.max(axis=1)}
 
-    def scripted_controller(self, experiment, trials: dict):
+    def scripted_controller(self, trials: dict, actuators: list):
         """The Jacobian-transpose servo (unsteady encoding): the backprop teacher and a check that
         every target is reachable through the same actuators."""
         if self.cfg.encoding != "unsteady":
             raise FarsaError(f"the reach task's scripted controller drives joint velocities: task.encoding=unsteady, "
                              f"not {self.cfg.encoding}")
-        return jacobian_transpose_servo(experiment, self.hand_site, self.target_mocap)
+        return jacobian_transpose_servo(self.world, actuators[0], self.hand_site, self.target_mocap)
 
     headline = "reached_percent"
 
@@ -296,19 +297,16 @@ def _still_running_lanes(lo, hi, qpos, step, going, args):  # pragma: no cover -
         going[b] = going[b] if still_for[b] < settle_steps else 0
 
 
-def jacobian_transpose_servo(experiment, site: int, mocap: int, gain: float = 30.0):
+def jacobian_transpose_servo(world, actuator, site: int, mocap: int, gain: float = 30.0):
     """A controller for Experiment.evaluate: each joint's speed gain * J^T (target - palm) (rad/s),
-    J the palm's position Jacobian in the driven joints, as joint_velocity commands in [0, 1].
-    It reads each simulation's state from experiment.simulation (the batch being stepped)."""
-    model = experiment.model
+    J the palm's position Jacobian in the joints of `actuator` (joint_velocity), as its commands in [0, 1]."""
+    model = world.model
     data = mujoco.MjData(model)
-    actuator = experiment.actuators[0]
-    dofs = [model.joint(experiment.qualified(j)).dofadr[0] for j in actuator.cfg.joints]
+    dofs = [model.joint(world.qualified(j)).dofadr[0] for j in actuator.cfg.joints]
     top_speed = np.radians(actuator.cfg.max_speed)
     jacobian = np.zeros((3, model.nv))
 
-    def controller(step, inputs):
-        sim = experiment.simulation
+    def controller(step, inputs, sim):
         error = sim.mocap_pos[:, mocap] - sim.site_xpos[:, site]
         speeds = np.empty((sim.nsim, len(dofs)))
         for b in range(sim.nsim):

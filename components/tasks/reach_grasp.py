@@ -159,6 +159,7 @@ class ReachGrasp(Task):
                         reftype=mujoco.mjtObj.mjOBJ_BODY, refname="ball", intprm=found)
 
     def bind(self, world) -> None:
+        self.world = world  # the scripted controller's look-ups
         model = world.model
         self.hand_site = model.site(world.qualified(self.cfg.hand_site)).id
         self.ball_site = model.site("ball").id
@@ -352,11 +353,11 @@ class ReachGrasp(Task):
         return {"name": self.name, "trial_steps": self.cfg.trial_steps, "hold_steps": self.cfg.hold_steps,
                 "control_hz": self.cfg.control_hz, "trials": self.cfg.curriculum.trials[0], "areas": len(self.cfg.areas)}
 
-    def scripted_controller(self, experiment, trials: dict):
-        return scripted_grasp(experiment, trials["ball"])
+    def scripted_controller(self, trials: dict, actuators: list):
+        return scripted_grasp(self.world, self.cfg, actuators, trials["ball"])
 
 
-def scripted_grasp(experiment, balls: np.ndarray, close_at: int = 150):
+def scripted_grasp(world, cfg, actuators: list, balls: np.ndarray, close_at: int = 150):
     """A non-evolved controller: reach above each ball palm-down, descend, close, lift.
 
     It drives the same actuators the network drives (torso, arm, hand; the neck stays
@@ -365,16 +366,17 @@ def scripted_grasp(experiment, balls: np.ndarray, close_at: int = 150):
     """
     from farsa import inverse_kinematics
 
-    model = experiment.model
-    torso, arm = experiment.actuators[:2]
-    joints = [experiment.qualified(j) for j in torso.cfg.joints + arm.cfg.joints]
+    model = world.model
+    torso, arm = actuators[:2]
+    joints = [world.qualified(j) for j in torso.cfg.joints + arm.cfg.joints]
     qpos_ids = [model.joint(j).qposadr[0] for j in joints]
     low, high = np.concatenate([torso.low, arm.low]), np.concatenate([torso.high, arm.high])
-    palm, down = experiment.qualified(experiment.task.cfg.hand_site), np.array([0.0, 0.0, -1.0])
-    radius = experiment.task.cfg.ball_radius
+    palm, down = world.qualified(cfg.hand_site), np.array([0.0, 0.0, -1.0])
+    radius = cfg.ball_radius
+    width = sum(actuator.size for actuator in actuators)
 
     def posture(target):
-        qpos, error = inverse_kinematics.solve(model, experiment.qpos0, palm, joints, target, down)
+        qpos, error = inverse_kinematics.solve(model, world.qpos0, palm, joints, target, down)
         if error > 1e-3:
             raise FarsaError(f"no palm-down posture reaches {np.round(target, 3).tolist()} (off by {error:.3f} m)")
         return (qpos[qpos_ids] - low) / (high - low)
@@ -382,8 +384,8 @@ def scripted_grasp(experiment, balls: np.ndarray, close_at: int = 150):
     # above the ball, at its top, and lifted 12 cm, all palm-down
     plans = np.array([[posture(b + [0, 0, radius + h]) for h in (0.06, 0.002, 0.12)] for b in balls])
 
-    def controller(step, inputs):
-        commands = np.full((len(inputs), experiment.network.n_out), 0.5)  # 0.5: the neck stays still
+    def controller(step, inputs, sim):
+        commands = np.full((len(inputs), width), 0.5)  # 0.5: the neck stays still
         phase = 0 if step < close_at - 60 else 1 if step < close_at + 40 else 2
         commands[:, :9] = plans[:, phase]
         commands[:, 9] = 0.0 if step < close_at else 1.0

@@ -29,7 +29,7 @@ def grasp_contact_rate(threads: int) -> dict:
         timing.append(time.perf_counter() - started)
 
     sim.step = timed
-    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials),
+    _, _, details = experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(trials, experiment.actuators),
                                         simulation=sim)
     held = timing[200:300]  # the hand closed round the ball and lifting it
     x_real_time = 40 * len(held) * experiment.control_dt / sum(held)
@@ -53,7 +53,7 @@ def grasp_physics_shares(threads: int) -> dict:
             controls.append(sim.ctrl.copy())
             tables.append(sim.mocap_pos.copy())
 
-    experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(experiment, trials), observer=record)
+    experiment.evaluate(None, trials, controller=experiment.task.scripted_controller(trials, experiment.actuators), observer=record)
     ball_z = experiment.task.ball_qpos + 2
     substeps = int(round(experiment.control_dt / experiment.model.opt.timestep))
 
