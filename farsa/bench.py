@@ -74,7 +74,7 @@ def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tupl
     if params is None:
         params = np.random.default_rng(0).uniform(-5, 5, (individuals, experiment.num_parameters))
     trials = experiment.training_trials(np.random.default_rng(1))
-    fitness = float(np.sum(experiment.evaluate(params, trials)[0]))  # and warm up: allocation, JIT
+    fitness = float(np.sum(experiment.evaluate(params, trials).fitness))  # and warm up: allocation, JIT
     wall = _measure(lambda: experiment.evaluate(params, trials), repeats)
     nominal = individuals * len(next(iter(trials.values()))) * experiment.task.trial_steps  # early-ended steps count as done
     recorded = []
@@ -83,8 +83,8 @@ def _farsa_rate(experiment, individuals: int, repeats: int, params=None) -> tupl
         if step >= 0:  # what the actuators wrote for this step
             recorded.append(sim.ctrl.copy())
 
-    experiment.evaluate(params, trials, observer=record_controls)
-    return (nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), experiment.steps_run / nominal,
+    steps_run = experiment.evaluate(params, trials, observer=record_controls).steps_run
+    return (nominal / wall, nominal * experiment.control_dt / wall, np.stack(recorded, axis=1), steps_run / nominal,
             fitness)
 
 

@@ -101,7 +101,7 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
         replays.best = max((h["best"] for h in history), default=-np.inf)  # a resumed run's replays: as if never stopped
     result = {}
     try:
-        experiment.evaluator.start(experiment)  # before the signal handlers: Ray's start replaces SIGTERM's
+        experiment.start_evaluator()  # before the signal handlers: Ray's start replaces SIGTERM's
         with _stop_on_signals() as received:
             progress = Progress(generations, start)
             log.info("evolving %d parameters for %d generations (%s, %s)", experiment.num_parameters, generations,

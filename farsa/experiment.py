@@ -15,7 +15,7 @@ from omegaconf import DictConfig
 
 from . import registry
 from .errors import FarsaError
-from .interfaces import WorldView
+from .interfaces import Evaluation, WorldView
 from .rollout import Rollout
 from .schema import component_config
 from .world import compile_world
@@ -82,7 +82,7 @@ class Experiment:
         self.engine.check(self.model, self.fields)
         self.rollout = Rollout(self.task, self.sensors, self.actuators, self.network, self.team, world.qpos0)
         self.simulation = None  # the population's batch, kept while its size stays the same
-        self.steps_run = 0
+        self._config_yaml = None  # the resolved config an evaluator's workers compile, made once
 
     @property
     def model(self):
@@ -121,13 +121,22 @@ class Experiment:
     def training_trials(self, rng: np.random.Generator, curriculum: dict | None = None) -> dict:
         return self.task.training_trials(rng, self.task.initial_curriculum() if curriculum is None else curriculum)
 
+    def start_evaluator(self) -> None:
+        """Get the evaluator ready (its workers started), once; evaluate calls it too."""
+        from .config import resolved_yaml
+
+        if self._config_yaml is None:
+            self._config_yaml = resolved_yaml(self.cfg)
+        self.evaluator.start(self._config_yaml, self.evaluate_here)
+
     def evaluate(self, params: np.ndarray | None, trials: dict, controller=None, observer=None, curriculum: dict | None = None,
-                 simulation=None) -> tuple[np.ndarray, np.ndarray, dict]:
+                 simulation=None) -> Evaluation:
         """Run P individuals on every trial at once (see Rollout.run for controller and observer).
 
         curriculum: the one the trials were drawn at (default: the task's first).
         simulation: a batch of the right size to run on (default: the population's own).
-        Returns the fitness per individual (P,), per trial (P, T), and the task's details (each (P, T)).
+        Returns an Evaluation: the fitness per individual (P,), per trial (P, T), the task's details
+        (each (P, T)), and the simulation steps run; it unpacks as (fitness, per_trial, details).
         The evaluator (evaluator=...) runs it, except with a controller, an observer or a
         simulation given, which watch or drive the steps here.
         """
@@ -136,16 +145,13 @@ class Experiment:
             raise FarsaError(f"genomes have {params.shape[1]} parameters; this experiment takes {self.num_parameters}")
         curriculum = self.task.initial_curriculum() if curriculum is None else curriculum
         if controller is None and observer is None and simulation is None:
-            self.evaluator.start(self)
-            fitness, per_trial, details, self.steps_run = self.evaluator.evaluate(self, params, trials, curriculum)
-        else:
-            fitness, per_trial, details, self.steps_run = self.evaluate_here(params, trials, curriculum, controller, observer,
-                                                                             simulation)
-        return fitness, per_trial, details
+            self.start_evaluator()
+            return self.evaluator.evaluate(params, trials, curriculum)
+        return self.evaluate_here(params, trials, curriculum, controller, observer, simulation)
 
     def evaluate_here(self, params: np.ndarray, trials: dict, curriculum: dict, controller=None, observer=None,
-                      simulation=None) -> tuple[np.ndarray, np.ndarray, dict, int]:
-        """evaluate in this process: (fitness, per trial, details, simulation steps run)."""
+                      simulation=None) -> Evaluation:
+        """evaluate in this process."""
         nsim = len(params) * len(next(iter(trials.values())))
         if simulation is None:
             if self.simulation is None or self.simulation.nsim != nsim:

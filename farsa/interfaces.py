@@ -631,23 +631,51 @@ class EvaluatorConfig(ComponentConfig):
     name: str = "local"
 
 
+@dataclasses.dataclass
+class Evaluation:
+    """A batch's result, end to end (the rollout, an evaluator, Experiment.evaluate): fitness per
+    individual (P,), per trial (P, T), the task's details (each (P, T)), and the simulation steps
+    run (early-ended ones not counted). It unpacks and indexes as (fitness, per_trial, details), as
+    Experiment.evaluate's callers have always taken it."""
+
+    fitness: np.ndarray
+    per_trial: np.ndarray
+    details: dict
+    steps_run: int = 0
+
+    def __iter__(self):
+        return iter((self.fitness, self.per_trial, self.details))
+
+    def __getitem__(self, index):
+        return (self.fitness, self.per_trial, self.details)[index]
+
+    def __len__(self) -> int:
+        return 3
+
+
+# evaluates (params, trials, curriculum) in this process
+EvaluateHere = Callable[[np.ndarray, dict, dict], Evaluation]
+
+
 class Evaluator(Component, abc.ABC):
     """Where a batch of evaluations runs: in this process, or spread over workers.
 
-    `evaluate` must return exactly what `Experiment.evaluate_here` returns for the same
-    arguments: every simulation's result depends only on its own genome and trial, so any
-    split of the (individuals x trials) batch, gathered back in order, is bit-identical.
+    `evaluate` must return exactly what `here` returns for the same arguments: every
+    simulation's result depends only on its own genome and trial, so any split of the
+    (individuals x trials) batch, gathered back in order, is bit-identical.
     """
 
     Config = EvaluatorConfig
 
-    def start(self, experiment) -> None:
-        """Get ready to evaluate `experiment` (called before evolution installs its signal
-        handlers, and again before any evaluation: it must be idempotent)."""
+    def start(self, config_yaml: str, here: EvaluateHere) -> None:
+        """Get ready to evaluate the experiment whose resolved config is `config_yaml` (a worker
+        compiles its own from it); `here` evaluates in this process. Called before evolution
+        installs its signal handlers, and again before any evaluation: it must be idempotent."""
+        self.here = here
 
     @abc.abstractmethod
-    def evaluate(self, experiment, params: np.ndarray, trials: dict, curriculum: dict) -> tuple:
-        """(fitness (P,), per trial (P, T), details (each (P, T)), simulation steps run)."""
+    def evaluate(self, params: np.ndarray, trials: dict, curriculum: dict) -> Evaluation:
+        """The batch's Evaluation (start has been called)."""
 
     def close(self) -> None:
         """Release the workers (the end of a run)."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .interfaces import Network, Simulation, Task, Team
+from .interfaces import Evaluation, Network, Simulation, Task, Team
 
 
 def _slices(devices) -> list[slice]:
@@ -27,9 +27,10 @@ class Rollout:
         self.sensor_slices, self.actuator_slices = _slices(sensors), _slices(actuators)
         self._inputs = self._outputs = None
 
-    def run(self, sim: Simulation, params: np.ndarray, trials: dict, curriculum: dict, controller=None, observer=None):
-        """Returns fitness per individual (P,), per trial (P, T), the task's details (each (P, T)),
-        and the simulation steps run (early-ended ones not counted).
+    def run(self, sim: Simulation, params: np.ndarray, trials: dict, curriculum: dict, controller=None,
+            observer=None) -> Evaluation:
+        """The batch's Evaluation: fitness per individual (P,), per trial (P, T), the task's details
+        (each (P, T)), and the simulation steps run (early-ended ones not counted).
 
         controller, if given, replaces the network: controller(step, sensor values (rows, n_in), sim)
         returns motor commands (rows, n_out), `sim` the batch being stepped (read it, never step it);
@@ -59,7 +60,7 @@ class Rollout:
         per_trial = per_trial.reshape(individuals, count)
         details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
         details["unstable"] = sim.failed.reshape(individuals, count).copy()
-        return per_trial.sum(axis=1), per_trial, details, steps_run
+        return Evaluation(per_trial.sum(axis=1), per_trial, details, steps_run)
 
     def _compiled(self, sim: Simulation, inputs: np.ndarray) -> int | None:
         """The whole trials in the engine's compiled loop, where every part has a kernel; else None."""

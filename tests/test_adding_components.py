@@ -68,8 +68,8 @@ runs = []
 for engine in ("dynamic", "serial"):
     e = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=4", "task.duration_s=2", f"engine={engine}"]))
     genomes = np.random.default_rng(0).uniform(-5, 5, (3, e.num_parameters))
-    _, per_trial, details = e.evaluate(genomes, e.training_trials(np.random.default_rng(1)))
-    runs.append((per_trial, details["distance"], e.steps_run))
+    result = e.evaluate(genomes, e.training_trials(np.random.default_rng(1)))
+    runs.append((result.per_trial, result.details["distance"], result.steps_run))
 assert type(e.simulation).__name__ == "SerialSimulation"
 (a, da, sa), (b, db, sb) = runs
 assert np.array_equal(a, b) and np.array_equal(da, db) and sa == sb, (a, b)

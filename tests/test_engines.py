@@ -58,10 +58,9 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
     results = []
     for steps in (0, 10):
         experiment = farsa.compile(farsa.compose(REACH + [f"engine={engine}", f"task.settle.steps={steps}", "task.duration_s=3"]))
-        _, per_trial, details = experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)),
-                                                    controller=restless)
+        result = experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=restless)
         assert type(experiment.simulation).__name__ == SIMULATION[engine]
-        results.append((per_trial, details["distance"], experiment.steps_run))
+        results.append((result.per_trial, result.details["distance"], result.steps_run))
     np.testing.assert_array_equal(results[0][0], results[1][0])
     assert results[0][2] == results[1][2]
 
@@ -69,8 +68,8 @@ def test_early_end_changes_nothing_for_a_trial_that_never_settles(engine):
 def test_early_end_stops_trials_that_settle():
     experiment = farsa.compile(farsa.compose(REACH + ["task.duration_s=3"]))
     hold = lambda step, inputs, sim: np.full((len(inputs), 6), 0.5)  # zero velocity: still at once
-    experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=hold)
-    assert experiment.steps_run == 24 * 10  # 10 still steps, then every trial ended
+    result = experiment.evaluate(None, experiment.training_trials(np.random.default_rng(0)), controller=hold)
+    assert result.steps_run == 24 * 10  # 10 still steps, then every trial ended
 
 
 @pytest.mark.parametrize("threads", [1, 2])
@@ -84,9 +83,9 @@ def test_fused_trials_compute_what_the_step_loop_does(encoding, threads, monkeyp
                                                           f"engine.threads={threads}"]))
         if fused:  # the compiled loop, not the step loop, ran every trial
             monkeypatch.setattr(type(experiment.engine.start(experiment.model, 1)), "step", None)
-        fitness, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(2)))
+        result = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(2)))
         sim = experiment.simulation
-        runs[fused] = (per_trial, details["distance"], experiment.steps_run, sim.qpos.copy(), sim.site_xpos.copy(),
+        runs[fused] = (result.per_trial, result.details["distance"], result.steps_run, sim.qpos.copy(), sim.site_xpos.copy(),
                        experiment.actuators[0].target.copy())
     (per_trial, distance, steps, qpos, sites, _), fused = runs[False], runs[True]
     np.testing.assert_allclose(fused[0], per_trial, rtol=1e-12)  # numpy's matmul and numba's loop round apart

@@ -120,7 +120,7 @@ def test_farsas_own_ray_listens_on_loopback_only():
     import psutil
 
     experiment = farsa.compile(farsa.compose(REACH + ["evaluator=ray"]))
-    experiment.evaluator.start(experiment)
+    experiment.start_evaluator()
     try:
         ray_processes = {p.pid for p in psutil.process_iter(["cmdline"])
                          if any("ray" in part for part in p.info["cmdline"] or [])}

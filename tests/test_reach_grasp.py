@@ -171,8 +171,8 @@ def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
     for end in ("true", "false"):
         experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", f"task.end_lost_trials={end}"]))
         params = np.random.default_rng(3).uniform(-5, 5, (24, experiment.num_parameters))
-        _, per_trial, details = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(5)))
-        runs[end] = per_trial, details, experiment.steps_run
+        result = experiment.evaluate(params, experiment.training_trials(np.random.default_rng(5)))
+        runs[end] = result.per_trial, result.details, result.steps_run
     (ended, ended_details, ended_steps), (full, full_details, full_steps) = runs["true"], runs["false"]
     lost = ended_details["lost"] > 0
     assert 3 <= lost.sum() < lost.size and ended_steps < full_steps  # random arms knock balls off the table

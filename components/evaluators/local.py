@@ -8,5 +8,5 @@ from farsa.registry import register
 
 @register("evaluator", "local")
 class LocalEvaluator(Evaluator):
-    def evaluate(self, experiment, params, trials, curriculum):
-        return experiment.evaluate_here(params, trials, curriculum)
+    def evaluate(self, params, trials, curriculum):
+        return self.here(params, trials, curriculum)

@@ -27,7 +27,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from farsa.errors import FarsaError
-from farsa.interfaces import Evaluator, EvaluatorConfig
+from farsa.interfaces import Evaluation, Evaluator, EvaluatorConfig
 from farsa.registry import register
 from farsa.ranges import ranged
 
@@ -108,11 +108,11 @@ def split(individuals: int, trials: int, workers: int) -> tuple[int, list[tuple[
     return axis, [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
 
 
-def gather(axis: int, parts: list[tuple]) -> tuple:
+def gather(axis: int, parts: list[Evaluation]) -> Evaluation:
     """The slices' results as one batch's, in order; fitness summed as Rollout sums it."""
-    per_trial = np.concatenate([p[1] for p in parts], axis=axis)
-    details = {k: np.concatenate([p[2][k] for p in parts], axis=axis) for k in parts[0][2]}
-    return per_trial.sum(axis=1), per_trial, details, sum(int(p[3]) for p in parts)
+    per_trial = np.concatenate([p.per_trial for p in parts], axis=axis)
+    details = {k: np.concatenate([p.details[k] for p in parts], axis=axis) for k in parts[0].details}
+    return Evaluation(per_trial.sum(axis=1), per_trial, details, sum(int(p.steps_run) for p in parts))
 
 
 @register("evaluator", "ray")
@@ -126,10 +126,8 @@ class RayEvaluator(Evaluator):
         if cfg.address not in (None, "auto", "local"):
             _check_reachable(cfg.address)
 
-    def start(self, experiment) -> None:
-        """Start the workers for `experiment` (the one this evaluator belongs to), once."""
-        from farsa.config import resolved_yaml
-
+    def start(self, config_yaml: str, here) -> None:
+        """Start the workers, each compiling the experiment from `config_yaml`, once."""
         if self.actors:
             return
         ray = _ray(own=self.cfg.address is None)
@@ -143,7 +141,6 @@ class RayEvaluator(Evaluator):
                                  + START_ONE) from None
             self.started_ray = True
         remote = ray.remote(num_cpus=self.cfg.cpus_per_worker, max_restarts=self.cfg.restarts)(_Worker)
-        config_yaml = resolved_yaml(experiment.cfg)
         self.actors = [remote.remote(config_yaml, self.cfg.cpus_per_worker) for _ in range(self.cfg.workers)]
         try:  # each compiles the experiment now, so that a broken worker shows before the first generation
             self.pids = ray.get([actor.pid.remote() for actor in self.actors])
@@ -153,7 +150,7 @@ class RayEvaluator(Evaluator):
         log.info("evaluator=ray: %d workers (pids %s) on %s", len(self.pids), ", ".join(map(str, self.pids)),
                  "a local Ray" if self.cfg.address is None else self.cfg.address)
 
-    def evaluate(self, experiment, params, trials, curriculum):  # Experiment.evaluate has called start
+    def evaluate(self, params, trials, curriculum):  # Experiment.evaluate has called start
         ray = _ray()
         axis, slices = split(len(params), len(next(iter(trials.values()))), len(self.actors))
 
