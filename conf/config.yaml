@@ -29,7 +29,7 @@ replay:         # full trials of the best individual, for Foxglove and videos: <
 hydra:
   callbacks:
     sweep_report:
-      _target_: farsa.sweep_report.SweepReport
+      _target_: farsa.runs.sweep_report.SweepReport
   job:
     name: farsa
     chdir: false

@@ -29,7 +29,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from . import checkpoint
+from .runs import checkpoint
 from . import compile as compile_experiment
 from . import compose
 from .errors import FarsaError, closest

@@ -299,3 +299,13 @@ def key_help(cfg) -> dict[str, str]:
             if comment.strip():
                 found[prefix + ".".join(k for _, k in stack)] = comment.strip().lstrip("#").strip()
     return found
+
+
+def engine_config(name: str) -> DictConfig:
+    """The shipped YAML option of the engine group called name."""
+    options = groups()["engine"]
+    if name not in options:
+        raise FarsaError(f"unknown engine '{name}'{closest(name, options)}; available: {', '.join(options)}")
+    cfg = OmegaConf.create((importlib.resources.files(CONFIG_MODULE) / "engine" / f"{name}.yaml").read_text())
+    cfg.pop("defaults", None)
+    return cfg

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from . import checkpoint, selection
+from .runs import checkpoint, selection
 from .errors import FarsaError
 from .config import resolved_yaml
 from .progress import Progress

@@ -194,7 +194,7 @@ class Experiment:
         if getattr(self, "_exact", None) is None:
             from omegaconf import OmegaConf
 
-            from .rerun import engine_config
+            from .config import engine_config
 
             cfg = OmegaConf.create(OmegaConf.to_container(self.cfg, resolve=True))
             exact = engine_config(self.engine.exact_engine)

@@ -511,7 +511,7 @@ class Task(WorldPart, abc.ABC):
         """One generation's trials, drawn from rng, at this curriculum."""
 
     def selection_trials(self, rng: np.random.Generator, curriculum: dict, rank_by: str | None = None) -> dict:
-        """The fixed trials a run's candidates are re-tested on (farsa.selection), ranked by
+        """The fixed trials a run's candidates are re-tested on (farsa.runs.selection), ranked by
         `rank_by` (one of ranking_figures; None: the headline)."""
         return self.training_trials(rng, curriculum)
 

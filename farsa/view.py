@@ -57,7 +57,7 @@ def play(model, trajectory, dt: float, handle_sync, running, seconds: float | No
 
 
 def view(run_dir, generation=None, trial=0, web=False, port=None, speed=1.0, seconds=None, listen_all=False) -> None:
-    from .rerun import rebuild, trajectory
+    from .runs.rerun import rebuild, trajectory
     from .runread import RunRecord
 
     if port and not port_free("0.0.0.0" if listen_all else "127.0.0.1", port):  # before the trial is loaded

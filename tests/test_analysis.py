@@ -100,7 +100,7 @@ def test_a_replay_round_trips_and_its_frames_are_consistent(reach_run):
     from mcap.reader import make_reader
     from mcap_protobuf.decoder import DecoderFactory
 
-    from farsa.rerun import rebuild
+    from farsa.runs.rerun import rebuild
 
     run = open_run(reach_run)
     path = run.replays[0]
@@ -184,7 +184,7 @@ def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
 
 
 def test_neurons_plots_every_layer(reach_run):
-    from farsa.rerun import trajectory
+    from farsa.runs.rerun import trajectory
 
     out = analysis("neurons", reach_run, "--trial", "1")
     assert out[-1].endswith("neurons_gen00001_trial001.png")
@@ -212,7 +212,7 @@ def test_the_replays_world_is_readable_and_moves_as_the_run_did(reach_run):
     import mujoco
 
     from farsa.analysis.video import readable
-    from farsa.rerun import rebuild
+    from farsa.runs.rerun import rebuild
 
     experiment = rebuild(open_run(reach_run))
     model, shown = experiment.model, readable(experiment.xml)

@@ -15,7 +15,8 @@ import pytest
 from omegaconf import OmegaConf
 
 import farsa
-from farsa import checkpoint, config, interfaces, registry
+from farsa import config, interfaces, registry
+from farsa.runs import checkpoint
 from farsa.errors import FarsaError
 from farsa.schema import component_config
 

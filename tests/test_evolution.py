@@ -201,7 +201,7 @@ def test_openai_es_mirrors_its_samples_and_steps_by_adam_along_centred_ranks():
 
 @pytest.mark.parametrize("population, diagonal", [(8, True), (4, False)])  # 4: pycma keeps a range (mirrors)
 def test_separable_and_small_cmaes_resume_bit_for_bit(tmp_path, population, diagonal):
-    from farsa import checkpoint
+    from farsa.runs import checkpoint
     from farsa.components.algorithms.cmaes import Cmaes, CmaesConfig
 
     cfg = CmaesConfig(population=population, diagonal=diagonal)
@@ -300,7 +300,7 @@ def test_backprop_learns_the_teachers_reach_from_its_demonstrations():
 def test_a_checkpoint_stays_small_and_a_resumed_run_reads_its_history_from_the_log(tmp_path):
     """The checkpoint is rewritten every generation: it holds the state to continue from, not the run's
     history (5 MB of JSON by generation 4700 of a reach run, once), which the run log keeps."""
-    from farsa import checkpoint
+    from farsa.runs import checkpoint
 
     run = QUICK + ["engine.threads=1"]
     (tmp_path / "whole").mkdir()

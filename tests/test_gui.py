@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import farsa
-from farsa.rerun import rebuild
+from farsa.runs.rerun import rebuild
 from farsa.runread import RunRecord
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import farsa
-from farsa import checkpoint
+from farsa.runs import checkpoint
 from farsa.errors import FarsaError
 
 # Ray's single-machine mode: every Ray server of these tests listens on 127.0.0.1 only (read at import)

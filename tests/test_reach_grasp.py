@@ -307,7 +307,7 @@ def _off_main_thread_share(work) -> float:
 
 
 def test_a_re_test_runs_its_batch_on_the_threads_given_not_the_runs(short_grasp_run):
-    from farsa.rerun import select_and_post_evaluate
+    from farsa.runs.post_evaluate import select_and_post_evaluate
 
     record = RunRecord(short_grasp_run)
     assert record.config.engine.threads == 1

@@ -15,7 +15,7 @@ from mcap.reader import make_reader
 from omegaconf import OmegaConf
 
 import farsa
-from farsa import checkpoint
+from farsa.runs import checkpoint
 from farsa.analysis import open_run
 
 RUN = ["+robot=icub", "+task=reach", "task.trials=16", "task.duration_s=4", "algorithm.generations=14"]

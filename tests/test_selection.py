@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 import farsa
-from farsa import checkpoint
+from farsa.runs import checkpoint
 from farsa.errors import FarsaError
 from farsa.runread import RunRecord
-from farsa.selection import SELECTION_STREAM
+from farsa.runs.selection import SELECTION_STREAM
 
 REACH = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=3", "algorithm.generations=4", "engine.threads=1"]
 GRASP = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=100", "algorithm.generations=3", "selection.champions=3"]

@@ -13,7 +13,7 @@ import yaml
 
 from ..errors import FarsaError
 from ..runread import RunRecord, log_parts
-from ..sweep_report import MARKER
+from ..runs.sweep_report import MARKER
 
 Run = RunRecord
 

@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from ..progress import duration
-from ..rerun import rebuild
+from ..runs.rerun import rebuild
 from . import open_run
 from .plots import figure, output_path, save
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pathlib
 
-from ..rerun import trajectory
+from ..runs.rerun import trajectory
 from . import open_run
 from .plots import figure, output_path, save
 

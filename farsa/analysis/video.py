@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from ..errors import FarsaError
-from ..rerun import rebuild, trajectory
+from ..runs.rerun import rebuild, trajectory
 from ..replay import body_frames
 from . import open_run
 from .plots import output_path

@@ -11,10 +11,11 @@ import time
 
 import numpy as np
 
-from .. import checkpoint
+from ..runs import checkpoint
 from ..errors import FarsaError
 from ..evolution import tables
-from ..rerun import generation_trials, rebuild, write_test_log
+from ..runs.post_evaluate import write_test_log
+from ..runs.rerun import generation_trials, rebuild
 from ..runread import RunRecord, log_parts
 from . import network_view
 from .live import LiveTrial

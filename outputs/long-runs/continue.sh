@@ -8,7 +8,7 @@ run=$1; total=$2; shift 2
 chunk=${CHUNK:-100}
 python=${PYTHON:-python}
 done_generations() {  # generations already run: the checkpoint's last generation index + 1
-    "$python" -c "import sys; from farsa import checkpoint; print(checkpoint.load(sys.argv[1])['generation'] + 1)" \
+    "$python" -c "import sys; from farsa.runs import checkpoint; print(checkpoint.load(sys.argv[1])['generation'] + 1)" \
         "$run" 2>/dev/null || echo 0
 }
 while :; do

@@ -22,7 +22,7 @@ def label(cfg) -> str:
 
 
 def run(args) -> list:
-    from farsa.rerun import rebuild
+    from farsa.runs.rerun import rebuild
 
     runs, where = load_runs(args.runs)
     done = [r for r in runs if r.post_evaluation and "distances_m" in r.post_evaluation]  # post-evaluated on targets

@@ -16,7 +16,7 @@ import pathlib
 
 import numpy as np
 
-from .errors import FarsaError
+from ..errors import FarsaError
 
 NAME = "checkpoint.npz"
 FORMAT = 3

@@ -8,25 +8,11 @@ with the curriculum as it stood when that generation was evaluated.
 
 from __future__ import annotations
 
-import importlib.resources
-
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
 
-from .errors import FarsaError, closest
-from .runread import RunRecord
-
-
-def engine_config(name: str) -> DictConfig:
-    """The shipped YAML option of the engine group called name."""
-    from .config import CONFIG_MODULE, groups
-
-    options = groups()["engine"]
-    if name not in options:
-        raise FarsaError(f"unknown engine '{name}'{closest(name, options)}; available: {', '.join(options)}")
-    cfg = OmegaConf.create((importlib.resources.files(CONFIG_MODULE) / "engine" / f"{name}.yaml").read_text())
-    cfg.pop("defaults", None)
-    return cfg
+from ..config import engine_config
+from ..errors import FarsaError
+from ..runread import RunRecord
 
 
 def neuron_clamp(lesion=(), clamp=None) -> dict[str, float]:
@@ -42,7 +28,7 @@ def neuron_clamp(lesion=(), clamp=None) -> dict[str, float]:
 def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None, threads: int = 0):
     """The run's experiment, as compiled for it, on `engine` if given, with `clamp` on the network,
     on `threads` of this machine (0: every core) whatever the run used: results do not depend on it."""
-    from .experiment import Experiment
+    from ..experiment import Experiment
 
     cfg = run.config
     cfg.evaluator = {"name": "local"}  # a test or replay runs here, wherever the run evolved
@@ -56,7 +42,7 @@ def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None
 
 def generation_trials(run: RunRecord, experiment, generation: int) -> tuple[dict, dict]:
     """Generation `generation`'s training trials, drawn as the run drew them, and the curriculum they were drawn at."""
-    from .evolution import trial_rng
+    from ..evolution import trial_rng
 
     done = run.generations
     if not len(done) or generation not in set(done["generation"]):
@@ -72,7 +58,7 @@ def generation_trials(run: RunRecord, experiment, generation: int) -> tuple[dict
 def trajectory(run: RunRecord, generation: int | None = None, trial: int = 0, experiment=None):
     """The best individual's trial at `generation` (default: the last): its replay log if the run
     recorded one, else simulated again now (and the same, as the run is deterministic)."""
-    from .replay import read_replay, record_trial, replay_path
+    from ..replay import read_replay, record_trial, replay_path
 
     best = run.best
     if not best:
@@ -107,42 +93,3 @@ def fixed_genome(spec: str, record: RunRecord, experiment, state: dict) -> tuple
         have = f"candidates 0..{len(found) - 1}" if len(found) else "no checkpoint with a final population"
         raise FarsaError(f"test.genome={spec}: {record.dir} has {have}; or use generation:K")
     return f"final candidate {k}", np.asarray(found[k], dtype=float)
-
-
-def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None,
-                             threads: int = 0, genome: str | None = None):
-    """action=test's figures: the run's candidates (its checkpoint's population and its champions,
-    as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated, on
-    `threads` (0: every core); with `genome` (test.genome), that one individual, not selected.
-    Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
-    from . import checkpoint, selection
-
-    experiment = rebuild(record, engine=engine, clamp=clamp, threads=threads)
-    stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
-    state = stored["algorithm"] if stored else {}
-    curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
-    if genome is not None:
-        source, chosen = fixed_genome(genome, record, experiment, state)
-        picked = {"trials": 0, "winner": 0, "winner_source": source, "candidates": [{"source": source}]}
-    else:
-        found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)
-        chosen, picked = selection.select(experiment, found, curriculum)
-    return experiment.post_evaluate(chosen, curriculum=curriculum) | {"genome": [float(x) for x in chosen]}, picked, experiment
-
-
-def write_test_log(run_dir, experiment, changes: list[str], record: RunRecord, report: dict, picked: dict | None,
-                   clamp: dict) -> None:
-    """A test's run log, as action=test writes it: <run_dir>/run.mcap with its selection and post-evaluation."""
-    import pathlib
-
-    from .config import resolved_yaml
-    from .runlog import RunLog
-
-    runlog = RunLog(pathlib.Path(run_dir) / "run.mcap", resolved_yaml(experiment.cfg), changes)
-    try:
-        if picked is not None:
-            runlog.write("/farsa/selection", picked)
-        runlog.write("/farsa/post_evaluation", report | {"source": str(record.path), "clamp": clamp,
-                                                         "selected": picked["winner_source"] if picked else "workbench"})
-    finally:
-        runlog.finish()
