@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 
+from .interfaces import Learns, MultiObjective, WithObjectives
 from .runs import checkpoint, selection
 from .errors import FarsaError
 from .config import resolved_yaml
@@ -146,13 +147,15 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
     """One generation: (the algorithm's next state, the next curriculum, the generation's record)."""
     started = time.perf_counter()
     trials = experiment.training_trials(trial_rng(seed, generation), curriculum)
-    if algorithm.supervised:  # it learns from the task's teacher on this generation's trials first
+    if isinstance(algorithm, Learns):  # it learns from the task's teacher on this generation's trials first
         inputs, targets = experiment.demonstrations(trials, curriculum)
         state = algorithm.learn(state, experiment.network, inputs, targets)
     params, state = algorithm.ask(state)
     fitness, per_trial, details = experiment.evaluate(params, trials, curriculum=curriculum)
-    if algorithm.multi_objective:
-        state = algorithm.tell(state, fitness, experiment.task.objectives(per_trial, details))
+    if isinstance(algorithm, MultiObjective):
+        task = experiment.task
+        objectives = task.objectives(per_trial, details) if isinstance(task, WithObjectives) else {"fitness": fitness}
+        state = algorithm.tell_objectives(state, fitness, objectives)
     else:
         state = algorithm.tell(state, fitness)
     wall_s = time.perf_counter() - started
@@ -174,7 +177,7 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
     best = {"generation": generation, "fitness": state["best_fitness"], "genome": np.asarray(state["best_params"]).tolist(),
             "trials": {"fitness": per_trial[champion].round(6).tolist()}
             | {k: np.round(v[champion].astype(float), 6).tolist() for k, v in details.items()}}
-    front = algorithm.front(state)
+    front = algorithm.front(state) if isinstance(algorithm, MultiObjective) else None
     if runlog:
         runlog.write("/farsa/generation", stats)
         runlog.write("/farsa/best", best)

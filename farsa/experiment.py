@@ -15,7 +15,7 @@ from omegaconf import DictConfig
 
 from . import registry
 from .errors import FarsaError
-from .interfaces import Evaluation, WorldView
+from .interfaces import Evaluation, Learns, WithGradient, WithTeacher, WorldView
 from .rollout import Rollout
 from .schema import component_config
 from .world import compile_world
@@ -58,7 +58,14 @@ class Experiment:
         self.num_parameters = self.network.num_parameters * self.team.networks
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
         self.algorithm_cls.validate(self.algorithm_cfg)
-        if self.algorithm_cls.supervised:  # a network backprop cannot train fails here, before any simulation
+        if issubclass(self.algorithm_cls, Learns):  # what it cannot learn from fails here, before any simulation
+            name = cfg.algorithm.name
+            if not isinstance(self.task, WithTeacher):
+                raise FarsaError(f"algorithm={name} learns from the task's teacher; task={self.task.name} has none "
+                                 f"(tasks with one: {', '.join(_having(WithTeacher, 'task'))})")
+            if not isinstance(self.network, WithGradient):
+                raise FarsaError(f"algorithm={name} cannot train network={self.network.name}: it has no gradient "
+                                 f"(networks with one: {', '.join(_having(WithGradient, 'network'))})")
             self.network.squared_error_gradient(np.zeros(self.network.num_parameters), np.zeros((1, self.network.n_in)),
                                                 np.zeros((1, self.network.n_out)))
         # where evaluations run; a run logged before evaluators existed ran here
@@ -170,9 +177,9 @@ class Experiment:
     def demonstrations(self, trials: dict, curriculum: dict | None = None):
         """What the task's teacher (Task.scripted_controller) commands at every step of every trial
         as it drives them: (inputs (N, n_in), targets (N, n_out)), for algorithm=backprop."""
+        if not isinstance(self.task, WithTeacher):
+            raise FarsaError(f"task={self.task.name} has no teacher (WithTeacher.scripted_controller)")
         teacher = self.task.scripted_controller(trials, self.actuators)
-        if teacher is None:
-            raise FarsaError(f"task={self.task.name} has no teacher for algorithm=backprop (Task.scripted_controller)")
         if self.team.networks != 1:
             raise FarsaError(f"algorithm=backprop trains one network; task={self.task.name} evolves {self.team.networks}")
         inputs, targets = [], []
@@ -228,3 +235,8 @@ class Experiment:
         from .evolution import evolve
 
         return evolve(self, run_dir, **kwargs)
+
+
+def _having(ability: type, kind: str) -> list[str]:
+    """The registered components of `kind` that have `ability`."""
+    return [name for name in registry.available(kind) if issubclass(registry.lookup(kind, name), ability)]

@@ -429,12 +429,6 @@ class Network(Component, abc.ABC):
         centre...), decoded as the network uses them. The workbench shows them on hover."""
         return {}
 
-    def squared_error_gradient(self, genome: np.ndarray, inputs: np.ndarray, targets: np.ndarray) -> tuple[float, np.ndarray]:
-        """For algorithm=backprop: the squared error of one genome's motors against targets (N, n_out),
-        summed over the motors and averaged over N rows of inputs (N, n_in) taken one by one, and its
-        gradient (num_parameters,)."""
-        raise FarsaError(f"algorithm=backprop cannot train network={self.name}: it has no gradient; use network=layered")
-
     def set_clamp(self, clamp: dict) -> None:
         """Fix these neurons' outputs from now on (label -> value); {} lifts every clamp."""
         if clamp:
@@ -540,11 +534,6 @@ class Task(WorldPart, abc.ABC):
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
         """Per-simulation fitness (B,) and details (each (B,))."""
 
-    def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
-        """Per-individual objectives (P,), each maximised, for a multi-objective algorithm (nsga2),
-        from a generation's per_trial fitness and details (each (P, T)); by default the fitness alone."""
-        return {"fitness": per_trial.sum(axis=1)}
-
     @abc.abstractmethod
     def report(self, details: dict) -> dict:
         """The post-evaluation figures from one individual's details (each (T,)); has `headline`."""
@@ -556,12 +545,6 @@ class Task(WorldPart, abc.ABC):
         """The curriculum after a generation scored fitness (P,), per_trial and details (P, T)."""
         return curriculum
 
-    def scripted_controller(self, trials: dict, actuators: list):
-        """A hand-written controller that does the task on these trials through these (bound)
-        actuators (tests, benchmarks, backprop's teacher), or None. A controller is called as
-        controller(step, inputs, sim) and returns the commands (rows, sum of the actuators' sizes),
-        in [0, 1]; `sim` is the Simulation being stepped, read-only. It knows the world from `bind`."""
-        return None
 
 
 # -- algorithm ------------------------------------------------------------------------
@@ -583,8 +566,6 @@ class Algorithm(Component, abc.ABC):
     """
 
     Config = AlgorithmConfig
-    multi_objective = False  # True: tell also takes the task's objectives (Task.objectives)
-    supervised = False  # True: `learn` from the task's teacher before each ask (algorithm=backprop)
 
     def __init__(self, cfg, num_parameters: int):
         super().__init__(cfg)
@@ -615,12 +596,62 @@ class Algorithm(Component, abc.ABC):
         """(K, n) parameters worth re-testing at the end of a run; the last best by default."""
         return np.asarray(state["best_params"])[None]
 
-    def front(self, state: dict) -> dict | None:
-        """A multi-objective state's Pareto front for the run log ({"objectives", "front"}), or None."""
-        return None
-
     def describe(self) -> dict:
         return {"name": self.name, "generations": self.cfg.generations}
+
+
+# -- optional abilities: a component that has one derives from it beside its kind's base ------
+
+
+class WithGradient(abc.ABC):
+    """A network that gives the gradient of its squared error: what algorithm=backprop trains."""
+
+    @abc.abstractmethod
+    def squared_error_gradient(self, genome: np.ndarray, inputs: np.ndarray, targets: np.ndarray) -> tuple[float, np.ndarray]:
+        """The squared error of one genome's motors against targets (N, n_out), summed over the
+        motors and averaged over N rows of inputs (N, n_in) taken one by one, and its gradient
+        (num_parameters,)."""
+
+
+class WithTeacher(abc.ABC):
+    """A task with a hand-written controller that does it: tests, benchmarks, backprop's teacher."""
+
+    @abc.abstractmethod
+    def scripted_controller(self, trials: dict, actuators: list) -> Callable:
+        """A controller for these trials through these (bound) actuators, called as
+        controller(step, inputs, sim) and returning the commands (rows, sum of the actuators'
+        sizes) in [0, 1]; `sim` is the Simulation being stepped, read-only. The task knows the
+        world from `bind`."""
+
+
+class WithObjectives(abc.ABC):
+    """A task that scores several objectives, for a multi-objective algorithm (without: the fitness alone)."""
+
+    @abc.abstractmethod
+    def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
+        """Per-individual objectives (P,), each maximised, from a generation's per_trial fitness and
+        details (each (P, T))."""
+
+
+class Learns(abc.ABC):
+    """An algorithm that learns from the task's teacher (WithTeacher) before each ask, on a network
+    WithGradient (algorithm=backprop)."""
+
+    @abc.abstractmethod
+    def learn(self, state: dict, network: WithGradient, inputs: np.ndarray, targets: np.ndarray) -> dict:
+        """The state after learning the teacher's commands `targets` (N, n_out) for `inputs` (N, n_in)."""
+
+
+class MultiObjective(abc.ABC):
+    """An algorithm told each individual's objectives besides its fitness (algorithm=nsga2)."""
+
+    @abc.abstractmethod
+    def tell_objectives(self, state: dict, fitness: np.ndarray, objectives: dict) -> dict:
+        """The state after the asked individuals scored fitness (P,) and objectives (each (P,))."""
+
+    @abc.abstractmethod
+    def front(self, state: dict) -> dict | None:
+        """The state's Pareto front for the run log ({"objectives", "front"}), or None before one."""
 
 
 # -- evaluator ------------------------------------------------------------------------

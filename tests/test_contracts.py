@@ -262,7 +262,7 @@ def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_
             if resume_every and generation % resume_every == 0:  # a fresh process: only the checkpoint survives
                 checkpoint.save(tmp_path, {"algorithm": state})
                 algorithm, state = cls(cfg, 10), checkpoint.load(tmp_path)["algorithm"]
-            if cls.supervised:
+            if issubclass(cls, interfaces.Learns):
                 state = algorithm.learn(state, Quadratic, *pairs)
             params, state = algorithm.ask(state)
             assert params.ndim == 2 and params.shape[1] == 10
@@ -278,3 +278,19 @@ def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_
     for a, b in zip(whole, resumed):
         np.testing.assert_array_equal(a, b)
     assert max(bests[-3:]) > bests[0]
+
+
+def test_an_optional_ability_is_declared_and_its_absence_refused_by_name():
+    """Abilities are small interfaces a component derives from (interfaces.WithTeacher, ...), not
+    methods every base carries: the core asks isinstance, and a missing one is named at compile time."""
+    from farsa.errors import FarsaError
+
+    with_teacher = [name for name in registry.available("task") if issubclass(registry.lookup("task", name), interfaces.WithTeacher)]
+    assert with_teacher == ["reach", "reach_grasp"]
+    assert issubclass(registry.lookup("algorithm", "nsga2"), interfaces.MultiObjective)
+    assert issubclass(registry.lookup("algorithm", "backprop"), interfaces.Learns)
+    assert not hasattr(interfaces.Task, "scripted_controller") and not hasattr(interfaces.Network, "squared_error_gradient")
+    with pytest.raises(FarsaError, match="task=phototaxis has none .tasks with one: reach, reach_grasp."):
+        farsa.compile(farsa.compose(["+robot=khepera", "+task=phototaxis", "algorithm=backprop"]))
+    with pytest.raises(FarsaError, match="network=rbf: it has no gradient .networks with one: layered."):
+        farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "algorithm=backprop", "network=rbf"]))

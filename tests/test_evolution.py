@@ -238,7 +238,7 @@ def test_nsga2_keeps_a_spread_non_dominated_front_of_two_conflicting_objectives(
     for _ in range(40):
         x, state = nsga2.ask(state)
         a, b = -x[:, 0] ** 2, -(x[:, 0] - 2) ** 2
-        state = nsga2.tell(state, a + b, {"left": a, "right": b})
+        state = nsga2.tell_objectives(state, a + b, {"left": a, "right": b})
     front = nsga2.front(state)
     assert front["objectives"] == ["left", "right"]
     values = np.array(front["front"])

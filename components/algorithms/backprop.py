@@ -19,7 +19,7 @@ import dataclasses
 
 import numpy as np
 
-from farsa.interfaces import Algorithm, AlgorithmConfig
+from farsa.interfaces import Algorithm, AlgorithmConfig, Learns
 from farsa.registry import register
 
 from ._bit_genome import generator
@@ -38,9 +38,8 @@ class BackpropConfig(AlgorithmConfig):
 
 
 @register("algorithm", "backprop")
-class Backprop(Algorithm):
+class Backprop(Algorithm, Learns):
     Config = BackpropConfig
-    supervised = True
 
     @staticmethod
     def validate(cfg) -> None:

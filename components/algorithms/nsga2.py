@@ -21,7 +21,7 @@ import dataclasses
 import numpy as np
 
 from farsa.errors import FarsaError, require
-from farsa.interfaces import Algorithm, AlgorithmConfig
+from farsa.interfaces import Algorithm, AlgorithmConfig, MultiObjective
 from farsa.registry import register
 
 from ._bit_genome import generator
@@ -49,9 +49,8 @@ def _pymoo():
 
 
 @register("algorithm", "nsga2")
-class Nsga2(Algorithm):
+class Nsga2(Algorithm, MultiObjective):
     Config = Nsga2Config
-    multi_objective = True
 
     @staticmethod
     def validate(cfg) -> None:
@@ -90,9 +89,11 @@ class Nsga2(Algorithm):
         x = np.clip(children.get("X"), -self.cfg.weight_range, self.cfg.weight_range)
         return x, state | {"children": x, "rng": rng.bit_generator.state}
 
-    def tell(self, state: dict, fitness: np.ndarray, objectives: dict | None = None) -> dict:
+    def tell(self, state: dict, fitness: np.ndarray) -> dict:
+        return self.tell_objectives(state, fitness, {"fitness": np.asarray(fitness, dtype=np.float64)})
+
+    def tell_objectives(self, state: dict, fitness: np.ndarray, objectives: dict) -> dict:
         fitness = np.asarray(fitness, dtype=np.float64)
-        objectives = {"fitness": fitness} if objectives is None else objectives
         names = list(objectives)
         if state["objective_names"] and names != list(state["objective_names"]):
             raise FarsaError(f"nsga2: this generation's objectives {names} differ from the run's {state['objective_names']}")

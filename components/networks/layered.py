@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from farsa import registry
-from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Kernel, Network
+from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Kernel, Network, WithGradient
 from farsa.errors import FarsaError, closest, require
 from ..neurons.logistic import logistic, logistic_one
 from . import _hebbian as hebbian
@@ -66,7 +66,7 @@ class LayeredConfig(ComponentConfig):
 
 
 @registry.register("network", "layered")
-class Layered(NeuronClamps, Network):
+class Layered(NeuronClamps, Network, WithGradient):
     Config = LayeredConfig
 
     def __init__(self, cfg, inputs: list[str], outputs: list[str], tags: dict[str, tuple[str, list[int]]] | None = None):

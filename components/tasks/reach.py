@@ -18,7 +18,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from farsa.interfaces import Kernel, Task, TaskConfig, kernel_function
+from farsa.interfaces import Kernel, Task, TaskConfig, WithObjectives, WithTeacher, kernel_function
 from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -117,7 +117,7 @@ def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarr
 
 
 @register("task", "reach")
-class Reach(Task):
+class Reach(Task, WithTeacher, WithObjectives):
     Config = ReachConfig
     worst_trial_fitness = 0.0  # an unstable simulation's trial scores this
 

@@ -32,7 +32,7 @@ from typing import Any, Dict, List
 import mujoco
 import numpy as np
 
-from farsa.interfaces import Task, TaskConfig
+from farsa.interfaces import Task, TaskConfig, WithObjectives, WithTeacher
 from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -82,7 +82,7 @@ class ReachGraspConfig(TaskConfig):
 
 
 @register("task", "reach_grasp")
-class ReachGrasp(Task):
+class ReachGrasp(Task, WithTeacher, WithObjectives):
     Config = ReachGraspConfig
     worst_trial_fitness = 0.0
     fields = ("sensordata",)
