@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from .interfaces import Learns, MultiObjective, WithObjectives
+from .interfaces import Learns, MultiObjective, QualityDiversity, WithObjectives
 from .runs import checkpoint, selection
 from .errors import FarsaError
 from .config import resolved_yaml
@@ -152,7 +152,13 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
         state = algorithm.learn(state, experiment.network, inputs, targets)
     params, state = algorithm.ask(state)
     fitness, per_trial, details = experiment.evaluate(params, trials, curriculum=curriculum)
-    if isinstance(algorithm, MultiObjective):
+    if isinstance(algorithm, QualityDiversity):  # the task is WithDescriptors: checked at compile time
+        task = experiment.task
+        space = task.descriptor_space()
+        low, high = np.array([s[1] for s in space]), np.array([s[2] for s in space])
+        descriptors = np.clip(np.nan_to_num(task.descriptors(per_trial, details), nan=low), low, high)
+        state = algorithm.tell_descriptors(state, fitness, descriptors, space)
+    elif isinstance(algorithm, MultiObjective):
         task = experiment.task
         objectives = task.objectives(per_trial, details) if isinstance(task, WithObjectives) else {"fitness": fitness}
         state = algorithm.tell_objectives(state, fitness, objectives)
@@ -183,6 +189,8 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
         runlog.write("/farsa/best", best)
         if front is not None:
             runlog.write("/farsa/front", front | {"generation": generation})
+        if isinstance(algorithm, QualityDiversity):
+            runlog.write("/farsa/archive", algorithm.archive(state) | {"generation": generation})
         runlog.flush()
     return state, curriculum, stats, best
 

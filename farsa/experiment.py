@@ -15,7 +15,7 @@ from omegaconf import DictConfig
 
 from . import registry
 from .errors import FarsaError
-from .interfaces import Evaluation, Learns, WithGradient, WithTeacher, WorldView
+from .interfaces import Evaluation, Learns, QualityDiversity, WithDescriptors, WithGradient, WithTeacher, WorldView
 from .rollout import Rollout
 from .schema import component_config
 from .world import compile_world
@@ -68,6 +68,9 @@ class Experiment:
                                  f"(networks with one: {', '.join(_having(WithGradient, 'network'))})")
             self.network.squared_error_gradient(np.zeros(self.network.num_parameters), np.zeros((1, self.network.n_in)),
                                                 np.zeros((1, self.network.n_out)))
+        if issubclass(self.algorithm_cls, QualityDiversity) and not isinstance(self.task, WithDescriptors):
+            raise FarsaError(f"algorithm={cfg.algorithm.name} keeps an archive over behaviour descriptors; task={self.task.name} "
+                             f"declares none (tasks with them: {', '.join(_having(WithDescriptors, 'task'))})")
         # where evaluations run; a run logged before evaluators existed ran here
         evaluator_cls, evaluator_cfg = component_config("evaluator", cfg.get("evaluator") or {"name": "local"}, "evaluator")
         self.evaluator = evaluator_cls(evaluator_cfg)

@@ -654,6 +654,31 @@ class MultiObjective(abc.ABC):
         """The state's Pareto front for the run log ({"objectives", "front"}), or None before one."""
 
 
+class WithDescriptors(abc.ABC):
+    """A task that describes each individual's behaviour in a few numbers, for quality-diversity
+    algorithms (an archive of the best individual per kind of behaviour)."""
+
+    @abc.abstractmethod
+    def descriptor_space(self) -> list[tuple[str, float, float]]:
+        """Each descriptor's name and bounds: [(name, low, high), ...]."""
+
+    @abc.abstractmethod
+    def descriptors(self, per_trial: np.ndarray, details: dict) -> np.ndarray:
+        """(P, D) descriptors, within their bounds, from a generation's per_trial fitness and details."""
+
+
+class QualityDiversity(abc.ABC):
+    """An algorithm that keeps an archive over the task's behaviour descriptors (WithDescriptors)."""
+
+    @abc.abstractmethod
+    def tell_descriptors(self, state: dict, fitness: np.ndarray, descriptors: np.ndarray, space: list) -> dict:
+        """The state after the asked individuals scored fitness (P,) and descriptors (P, D) in `space`."""
+
+    @abc.abstractmethod
+    def archive(self, state: dict) -> dict:
+        """The archive for the run log's /farsa/archive: names, bounds, cells, and each elite's fitness and descriptors."""
+
+
 # -- evaluator ------------------------------------------------------------------------
 
 

@@ -6,6 +6,7 @@
 - `/farsa/generation`: one message per generation (fitness stats, curriculum state);
 - `/farsa/best`: the best genome of each generation;
 - `/farsa/front`: a multi-objective run's Pareto front per generation (its objectives' names and values);
+- `/farsa/archive`: a quality-diversity run's archive per generation (each elite's fitness and descriptors);
 - `/farsa/selection`: the end-of-run candidates' scores on one fixed set of trials (farsa/selection.py);
 - `/farsa/post_evaluation`: post-evaluation results of the selected genome.
 
@@ -49,6 +50,13 @@ TOPICS = {
         "properties": {"objectives": {"type": "array", "items": {"type": "string"}},
                        "front": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}},
     },
+    "/farsa/archive": {
+        "type": "object",
+        "required": ["generation", "names", "bounds", "cells", "fitness", "descriptors"],
+        "properties": {"names": {"type": "array", "items": {"type": "string"}},
+                       "fitness": {"type": "array", "items": {"type": "number"}},
+                       "descriptors": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}},
+    },
     "/farsa/selection": {
         "type": "object",
         "required": ["trials", "winner", "winner_source", "candidates"],
@@ -57,7 +65,7 @@ TOPICS = {
     "/farsa/post_evaluation": {"type": "object"},
 }
 
-PACKAGES = ("farsa", "mujoco", "dm-control", "hydra-core", "omegaconf", "numpy", "mcap", "icub-models", "cma", "pymoo")
+PACKAGES = ("farsa", "mujoco", "dm-control", "hydra-core", "omegaconf", "numpy", "mcap", "icub-models", "cma", "pymoo", "ribs")
 
 
 def versions() -> dict[str, str]:

@@ -100,6 +100,18 @@ class RunRecord:
         return self._by_generation("/farsa/front")
 
     @property
+    def archives(self) -> list[dict]:
+        """The /farsa/archive records of a quality-diversity run, one per generation: the filled
+        cells' fitness and descriptors, with the descriptors' names and bounds."""
+        return self._by_generation("/farsa/archive")
+
+    @property
+    def archive(self) -> dict | None:
+        """The last generation's archive, or None for a run that keeps none."""
+        found = self.archives
+        return found[-1] if found else None
+
+    @property
     def start_ns(self) -> int:
         """When the run first started (ns since the epoch): the zero of its replays' clocks."""
         start = self.metadata.get("farsa.run", {}).get("start_ns")

@@ -267,7 +267,11 @@ def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_
             params, state = algorithm.ask(state)
             assert params.ndim == 2 and params.shape[1] == 10
             assert np.all(np.abs(params) <= cfg.weight_range)
-            state = algorithm.tell(state, fitness(params))
+            if issubclass(cls, interfaces.QualityDiversity):  # described by its first two genes, in their bounds
+                space = [("gene0", -cfg.weight_range, cfg.weight_range), ("gene1", -cfg.weight_range, cfg.weight_range)]
+                state = algorithm.tell_descriptors(state, fitness(params), params[:, :2], space)
+            else:
+                state = algorithm.tell(state, fitness(params))
             asked_all.append(params)
             bests.append(state["best_fitness"])
             assert state["best_fitness"] == fitness(np.atleast_2d(state["best_params"]))[0]

@@ -105,6 +105,24 @@ def _choose(page, label: str, option: str) -> None:
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
+    """Press `key` (nothing focused) until the page shows one of `shown`, which it returns: a key
+    lost while a loaded page redraws is pressed again."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+    check = " || ".join(f"document.body.innerText.includes({s!r})" for s in shown)
+    for attempt in range(tries):
+        page.evaluate("document.activeElement.blur()")
+        page.keyboard.press(key)
+        try:
+            page.wait_for_function(f"() => {check}", timeout=20000)
+            text = page.inner_text("body")
+            return next(s for s in shown if s in text)
+        except PlaywrightTimeout:
+            if attempt == tries - 1:
+                raise
+
+
 def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_as_the_cli_does(reach_run, tmp_path):
     from playwright.sync_api import sync_playwright
 
@@ -140,8 +158,8 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.evaluate("document.activeElement.blur()")
             page.keyboard.press("Space")
             page.wait_for_function("() => document.body.innerText.includes('(playing)')", timeout=30000)
-            page.keyboard.press("Space")
-            page.wait_for_function("() => document.body.innerText.includes('(paused)')", timeout=30000)
+            # space pauses it, unless the trial ended first (the reach ends a trial once the arm is still)
+            _press_until(page, "Space", ("(paused)", "(finished)"))
             free = _motors(page)
             assert len(free) == 6 and free[0] != 0.25
             # drive motor.0 by hand: from the next step its output is the slider's

@@ -66,6 +66,9 @@ KILLED = {
     "cmaes-dynamic-curriculum": (["+robot=icub", "+task=reach_grasp", "algorithm=cmaes", "algorithm.population=6",
                                   "algorithm.generations=7", "task.trial_steps=12", "task.hold_steps=2",
                                   "task.curriculum.advance_at=[0,0,0,0,0,0]", "task.curriculum.trials=[1,2,3,4,5,6,7]"], 3),
+    # MAP-Elites through pyribs: its archive rebuilt from the checkpoint's arrays each generation
+    "map_elites-kinematic2d": (["+robot=khepera", "+task=phototaxis", "algorithm=map_elites", "algorithm.generations=10",
+                                "task.duration_s=4"], 5),
 }
 
 
@@ -99,6 +102,8 @@ def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     assert replays[0] == replays[1] and replays[0]
     if "curriculum" in case:
         assert [r["trials"] for r in records] == [2, 3, 4, 5, 6, 7, 7]  # it moved, through the kill
+    if "map_elites" in case:  # the archive, generation by generation, as if never killed
+        assert open_run(run_dir).archives == open_run(tmp_path / "whole").archives
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])

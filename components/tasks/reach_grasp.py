@@ -32,7 +32,7 @@ from typing import Any, Dict, List
 import mujoco
 import numpy as np
 
-from farsa.interfaces import Task, TaskConfig, WithObjectives, WithTeacher
+from farsa.interfaces import Task, TaskConfig, WithDescriptors, WithObjectives, WithTeacher
 from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -82,7 +82,7 @@ class ReachGraspConfig(TaskConfig):
 
 
 @register("task", "reach_grasp")
-class ReachGrasp(Task, WithTeacher, WithObjectives):
+class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
     Config = ReachGraspConfig
     worst_trial_fitness = 0.0
     fields = ("sensordata",)
@@ -296,6 +296,15 @@ class ReachGrasp(Task, WithTeacher, WithObjectives):
             return curriculum
         best_rate = float(details["success"].mean(axis=1).max())
         return self._level(level + 1) if best_rate >= self.cfg.curriculum.advance_at[level] - 1e-9 else curriculum
+
+    def descriptor_space(self) -> list[tuple[str, float, float]]:
+        """Where the palm ends over the table, on average over the trials: an area-blind sweep and a
+        reach to each ball fall in different cells."""
+        (cx, cy), (hx, hy) = self.cfg.table_centre, self.cfg.table_half_size[:2]
+        return [("palm_x", cx - hx, cx + hx), ("palm_y", cy - hy, cy + hy)]
+
+    def descriptors(self, per_trial: np.ndarray, details: dict) -> np.ndarray:
+        return np.stack([details["palm_x"].mean(axis=1), details["palm_y"].mean(axis=1)], axis=1)
 
     def objectives(self, per_trial: np.ndarray, details: dict) -> dict[str, np.ndarray]:
         """Eq. 4's six terms, each a mean over the trials (an unstable trial scores 0 in each)."""

@@ -12,13 +12,14 @@ import sys
 
 from ..errors import FarsaError
 from ..study import analyses
-from . import fitness, lesion, neurons, video
+from . import archive, fitness, lesion, neurons, video
 
 COMMANDS = {
     "fitness": fitness,
     "neurons": neurons,
     "replay": video,
     "lesion": lesion,
+    "archive": archive,
     **analyses(),
 }
 
