@@ -58,19 +58,16 @@ class Experiment:
         self.num_parameters = self.network.num_parameters * self.team.networks
         self.algorithm_cls, self.algorithm_cfg = component_config("algorithm", cfg.algorithm, "algorithm")
         self.algorithm_cls.validate(self.algorithm_cfg)
+        name = cfg.algorithm.name
         if issubclass(self.algorithm_cls, Learns):  # what it cannot learn from fails here, before any simulation
-            name = cfg.algorithm.name
-            if not isinstance(self.task, WithTeacher):
-                raise FarsaError(f"algorithm={name} learns from the task's teacher; task={self.task.name} has none "
-                                 f"(tasks with one: {', '.join(_having(WithTeacher, 'task'))})")
-            if not isinstance(self.network, WithGradient):
-                raise FarsaError(f"algorithm={name} cannot train network={self.network.name}: it has no gradient "
-                                 f"(networks with one: {', '.join(_having(WithGradient, 'network'))})")
+            _require(self.task, "task", WithTeacher, f"algorithm={name} learns from the task's teacher; task={self.task.name} has none")
+            _require(self.network, "network", WithGradient,
+                     f"algorithm={name} cannot train network={self.network.name}: it has no gradient")
             self.network.squared_error_gradient(np.zeros(self.network.num_parameters), np.zeros((1, self.network.n_in)),
                                                 np.zeros((1, self.network.n_out)))
-        if issubclass(self.algorithm_cls, QualityDiversity) and not isinstance(self.task, WithDescriptors):
-            raise FarsaError(f"algorithm={cfg.algorithm.name} keeps an archive over behaviour descriptors; task={self.task.name} "
-                             f"declares none (tasks with them: {', '.join(_having(WithDescriptors, 'task'))})")
+        if issubclass(self.algorithm_cls, QualityDiversity):
+            _require(self.task, "task", WithDescriptors,
+                     f"algorithm={name} keeps an archive over behaviour descriptors; task={self.task.name} declares none", "them")
         # where evaluations run; a run logged before evaluators existed ran here
         evaluator_cls, evaluator_cfg = component_config("evaluator", cfg.get("evaluator") or {"name": "local"}, "evaluator")
         self.evaluator = evaluator_cls(evaluator_cfg)
@@ -240,6 +237,8 @@ class Experiment:
         return evolve(self, run_dir, **kwargs)
 
 
-def _having(ability: type, kind: str) -> list[str]:
-    """The registered components of `kind` that have `ability`."""
-    return [name for name in registry.available(kind) if issubclass(registry.lookup(kind, name), ability)]
+def _require(component, kind: str, ability: type, refusal: str, what: str = "one") -> None:
+    """A one-line refusal, naming the registered components of `kind` that have `ability`, unless `component` has it."""
+    if not isinstance(component, ability):
+        having = [name for name in registry.available(kind) if issubclass(registry.lookup(kind, name), ability)]
+        raise FarsaError(f"{refusal} ({kind}s with {what}: {', '.join(having)})")

@@ -12,7 +12,6 @@ workbench); it must still be running after N s, having printed what the block sh
 """
 
 import dataclasses
-import importlib.util
 import os
 import pathlib
 import re
@@ -139,7 +138,6 @@ def _run_page(page: pathlib.Path, cwd: pathlib.Path, env: dict) -> None:
             assert result.returncode == 0, f"{page.name}: a script failed\n{step.text}\n{result.stderr[-3000:]}"
 
 
-@pytest.mark.skipif(importlib.util.find_spec("mkdocs") is None, reason='needs pip install -e ".[docs]"')
 def test_the_site_builds_strict(tmp_path):
     result = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
                             cwd=ROOT, capture_output=True, text=True, timeout=600)
