@@ -16,6 +16,7 @@ test:
   lesion: []    # action=test: neurons silenced (output 0), e.g. [hidden.2, motor.0]
   clamp: null   # action=test: neurons fixed at a value, e.g. {motor.3: 0.5}
   genome: null  # action=test: one individual, no selection: generation:K (its champion), candidate:K (final population) or result (as logged); null: select again
+  cell: null    # action=test on a quality-diversity run: a cell's elite, [i, j] (grid indices) or best; no selection
 selection:      # the genome post-evaluated at the end of a run and by action=test: the best of these on one fixed set of trials
   parents: true   # the final population's (a GA's parents)
   champions: 20   # and up to 20 distinct per-generation champions (the best logged fitness per trial)
@@ -25,6 +26,8 @@ replay:         # full trials of the best individual, for Foxglove and videos: <
   at_end: true          # and the last generation's best
   every: 0              # and every N generations (0: no)
   trial: 0              # which of the generation's trials
+log:
+  behaviours: false  # true: every individual's behaviour descriptors and fitness each generation (/farsa/behaviours), to compare any algorithm's coverage with a QD run's
 
 hydra:
   callbacks:

@@ -152,11 +152,13 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
         state = algorithm.learn(state, experiment.network, inputs, targets)
     params, state = algorithm.ask(state)
     fitness, per_trial, details = experiment.evaluate(params, trials, curriculum=curriculum)
-    if isinstance(algorithm, QualityDiversity):  # the task is WithDescriptors: checked at compile time
+    behaviours = experiment.cfg.get("log") and experiment.cfg.log.behaviours
+    if isinstance(algorithm, QualityDiversity) or behaviours:  # the task is WithDescriptors: checked at compile time
         task = experiment.task
         space = task.descriptor_space()
         low, high = np.array([s[1] for s in space]), np.array([s[2] for s in space])
         descriptors = np.clip(np.nan_to_num(task.descriptors(per_trial, details), nan=low), low, high)
+    if isinstance(algorithm, QualityDiversity):
         state = algorithm.tell_descriptors(state, fitness, descriptors, space)
     elif isinstance(algorithm, MultiObjective):
         task = experiment.task
@@ -191,6 +193,10 @@ def _generation(experiment, algorithm, state: dict, curriculum: dict, seed: int,
             runlog.write("/farsa/front", front | {"generation": generation})
         if isinstance(algorithm, QualityDiversity):
             runlog.write("/farsa/archive", algorithm.archive(state) | {"generation": generation})
+        if behaviours:
+            runlog.write("/farsa/behaviours", {"generation": generation, "names": [n for n, _, _ in space],
+                                               "bounds": [[lo, hi] for _, lo, hi in space],
+                                               "fitness": np.round(fitness, 6).tolist(), "descriptors": np.round(descriptors, 6).tolist()})
         runlog.flush()
     return state, curriculum, stats, best
 

@@ -68,6 +68,9 @@ class Experiment:
         if issubclass(self.algorithm_cls, QualityDiversity):
             _require(self.task, "task", WithDescriptors,
                      f"algorithm={name} keeps an archive over behaviour descriptors; task={self.task.name} declares none", "them")
+        if cfg.get("log") and cfg.log.behaviours:
+            _require(self.task, "task", WithDescriptors,
+                     f"log.behaviours=true logs each individual's behaviour descriptors; task={self.task.name} declares none", "them")
         # where evaluations run; a run logged before evaluators existed ran here
         evaluator_cls, evaluator_cfg = component_config("evaluator", cfg.get("evaluator") or {"name": "local"}, "evaluator")
         self.evaluator = evaluator_cls(evaluator_cfg)

@@ -678,6 +678,10 @@ class QualityDiversity(abc.ABC):
     def archive(self, state: dict) -> dict:
         """The archive for the run log's /farsa/archive: names, bounds, cells, and each elite's fitness and descriptors."""
 
+    @abc.abstractmethod
+    def elites(self, state: dict) -> np.ndarray:
+        """(K, n) the archive's genomes, in archive()'s order: what test.cell and the workbench run."""
+
 
 # -- evaluator ------------------------------------------------------------------------
 

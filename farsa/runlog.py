@@ -7,6 +7,7 @@
 - `/farsa/best`: the best genome of each generation;
 - `/farsa/front`: a multi-objective run's Pareto front per generation (its objectives' names and values);
 - `/farsa/archive`: a quality-diversity run's archive per generation (each elite's fitness and descriptors);
+- `/farsa/behaviours`: with log.behaviours=true, every individual's descriptors and fitness per generation;
 - `/farsa/selection`: the end-of-run candidates' scores on one fixed set of trials (farsa/selection.py);
 - `/farsa/post_evaluation`: post-evaluation results of the selected genome.
 
@@ -55,6 +56,12 @@ TOPICS = {
         "required": ["generation", "names", "bounds", "cells", "fitness", "descriptors"],
         "properties": {"names": {"type": "array", "items": {"type": "string"}},
                        "fitness": {"type": "array", "items": {"type": "number"}},
+                       "descriptors": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}},
+    },
+    "/farsa/behaviours": {
+        "type": "object",
+        "required": ["generation", "names", "bounds", "fitness", "descriptors"],
+        "properties": {"fitness": {"type": "array", "items": {"type": "number"}},
                        "descriptors": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}},
     },
     "/farsa/selection": {

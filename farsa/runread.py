@@ -112,6 +112,12 @@ class RunRecord:
         return found[-1] if found else None
 
     @property
+    def behaviours(self) -> list[dict]:
+        """The /farsa/behaviours records (log.behaviours=true), one per generation: every individual's
+        fitness and descriptors, with the descriptors' names and bounds."""
+        return self._by_generation("/farsa/behaviours")
+
+    @property
     def start_ns(self) -> int:
         """When the run first started (ns since the epoch): the zero of its replays' clocks."""
         start = self.metadata.get("farsa.run", {}).get("start_ns")

@@ -35,6 +35,8 @@ class TestConfig:
     # candidate:K (the final population's K-th candidate, the workbench's "final candidate K") or result
     # (the genome the run's post-evaluation logged); null: selected again as at the run's end
     genome: Optional[str] = None
+    # a quality-diversity run's elite, tested as it is: [i, j] (its grid cell) or best (the fittest elite)
+    cell: Any = None
 
 
 @dataclasses.dataclass
@@ -57,6 +59,13 @@ class SelectionConfig:
 
 
 @dataclasses.dataclass
+class LogConfig:
+    # every individual's behaviour descriptors and fitness each generation (/farsa/behaviours), where the
+    # task declares descriptors: any algorithm's coverage and QD score, measured as a QD run's
+    behaviours: bool = False
+
+
+@dataclasses.dataclass
 class FarsaConfig:
     seed: int = ranged(1, ge=0, le=2**32 - 1)  # the run's random seed: the same seed, config and code give the same run
     action: str = "evolve"  # evolve | compile | test
@@ -64,6 +73,7 @@ class FarsaConfig:
     test: TestConfig = dataclasses.field(default_factory=TestConfig)
     replay: ReplayConfig = dataclasses.field(default_factory=ReplayConfig)
     selection: SelectionConfig = dataclasses.field(default_factory=SelectionConfig)
+    log: LogConfig = dataclasses.field(default_factory=LogConfig)
     robot: Any = None
     task: Any = None
     network: Any = None

@@ -10,12 +10,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import FarsaError
+from ..grid import cell_of
 from . import open_run
 from .plots import figure, output_path, save
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("run", help="a run dir of a quality-diversity algorithm (algorithm=map_elites)")
+    parser.add_argument("run", help="a run dir of a quality-diversity algorithm (algorithm=map_elites, cma_me or novelty)")
     parser.add_argument("--generation", type=int, default=None, help="whose archive (default: the last)")
 
 
@@ -23,7 +24,7 @@ def run(args) -> list:
     record = open_run(args.run)
     archives = record.archives
     if not archives:
-        raise FarsaError(f"{record.dir} logs no archive: it was not run with a quality-diversity algorithm (algorithm=map_elites)")
+        raise FarsaError(f"{record.dir} logs no archive: it was not run with a quality-diversity algorithm (algorithm=map_elites, cma_me or novelty)")
     chosen = archives[-1] if args.generation is None else next((a for a in archives if a["generation"] == args.generation), None)
     if chosen is None:
         raise FarsaError(f"--generation {args.generation}: {record.dir} logs archives for generations "
@@ -32,9 +33,7 @@ def run(args) -> list:
         raise FarsaError(f"the heat map draws two descriptors; this archive has {len(chosen['names'])} ({', '.join(chosen['names'])})")
     cells, (xb, yb) = chosen["cells"], chosen["bounds"]
     grid = np.full((cells, cells), np.nan)
-    for (x, y), fitness in zip(chosen["descriptors"], chosen["fitness"]):
-        i = min(int((x - xb[0]) / (xb[1] - xb[0]) * cells), cells - 1)
-        j = min(int((y - yb[0]) / (yb[1] - yb[0]) * cells), cells - 1)
+    for (i, j), fitness in zip(cell_of(chosen["descriptors"], chosen["bounds"], cells), chosen["fitness"]):
         grid[j, i] = fitness if np.isnan(grid[j, i]) else max(grid[j, i], fitness)
     fig, axes = figure(1, 2, size=(11.0, 4.5))
     heat, curve = axes[0, 0], axes[0, 1]

@@ -15,7 +15,7 @@ from ..runs import checkpoint
 from ..errors import FarsaError
 from ..evolution import tables
 from ..runs.post_evaluate import write_test_log
-from ..runs.rerun import generation_trials, rebuild
+from ..runs.rerun import cell_elites, generation_trials, rebuild
 from ..runread import RunRecord, log_parts
 from . import network_view
 from .live import LiveTrial
@@ -50,18 +50,21 @@ class Workbench:
 
     # -- what can be watched --------------------------------------------------------------
     def individuals(self) -> dict[str, tuple]:
-        """label -> (genome or None for the run's result, generation or None): the run's result, the
-        final population's candidates (a GA's parents, from the checkpoint) and every generation's champion."""
-        finals = {}
+        """label -> (genome or None for the run's result, generation or None): the run's result, a
+        quality-diversity run's elites by cell (fittest first), the final population's candidates (a
+        GA's parents, from the checkpoint) and every generation's champion."""
+        finals, elites = {}, {}
         if (self.run_dir / checkpoint.NAME).exists():
             state = checkpoint.load(self.run_dir)
             if state["algorithm"].get("best_params") is not None:
-                last = int(state["generation"])
+                last, algorithm = int(state["generation"]), self.experiment.make_algorithm()
                 finals = {f"final candidate {i} (generation {last})": (genome, last)
-                          for i, genome in enumerate(self.experiment.make_algorithm().candidates(state["algorithm"]))}
+                          for i, genome in enumerate(algorithm.candidates(state["algorithm"]))}
+                elites = {f"elite of cell {list(cell)} (fitness {fitness:.4g})": (genome, last)
+                          for cell, fitness, genome in cell_elites(algorithm, state["algorithm"])}
         found = {f"generation {b['generation']} champion (fitness {b['fitness']:.4g})": (np.array(b["genome"]), b["generation"])
                  for b in reversed(self.record.best)}
-        return {RESULT: (None, None)} | finals | found
+        return {RESULT: (None, None)} | elites | finals | found
 
     def _trials_of(self, generation, trial_set: str) -> tuple[dict, dict]:
         if trial_set == "post-evaluation trials" or generation is None:
@@ -183,6 +186,8 @@ class Workbench:
     def genome_flag(self) -> list[str]:
         """test.genome for the individual on screen, so that the command tests what the page shows."""
         label = self.pick.value
+        if label.startswith("elite of cell "):
+            return ["test.cell=" + label.split("[")[1].split("]")[0].replace(" ", "").join("[]")]
         if label.startswith("final candidate "):
             return [f"test.genome=candidate:{label.split()[2]}"]
         if label.startswith("generation "):

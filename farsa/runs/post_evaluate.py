@@ -8,7 +8,7 @@ from omegaconf import DictConfig
 
 from ..errors import FarsaError
 from ..runread import RunRecord
-from .rerun import fixed_genome, neuron_clamp, rebuild
+from .rerun import cell_genome, fixed_genome, neuron_clamp, rebuild
 
 
 def post_evaluate_run(cfg: DictConfig, run_dir: pathlib.Path) -> int:
@@ -19,11 +19,14 @@ def post_evaluate_run(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     record = RunRecord(cfg.test.run)
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
     report, picked, experiment = select_and_post_evaluate(cfg, record, engine=cfg.test.engine, clamp=clamp,
-                                                          threads=int(cfg.engine.threads), genome=cfg.test.genome)
+                                                          threads=int(cfg.engine.threads), genome=cfg.test.genome,
+                                                          cell=cfg.test.cell)
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp),
-                                                                      ("test.genome", cfg.test.genome)) if v]
-    if cfg.test.genome is not None:
-        print(f"testing {picked['winner_source']} (test.genome={cfg.test.genome}: no selection)")
+                                                                      ("test.genome", cfg.test.genome),
+                                                                      ("test.cell", cfg.test.cell)) if v]
+    fixed = next((f"{k}={v}" for k, v in (("test.genome", cfg.test.genome), ("test.cell", cfg.test.cell)) if v is not None), None)
+    if fixed:
+        print(f"testing {picked['winner_source']} ({fixed}: no selection)")
     else:
         print(f"selected {picked['winner_source']} of {len(picked['candidates'])} candidates on {picked['trials']} fixed trials")
     print(f"post-evaluation of {record.path}{' with ' + ', '.join(changes[1:]) if changes[1:] else ''}: {summary(report)}")
@@ -34,10 +37,11 @@ def post_evaluate_run(cfg: DictConfig, run_dir: pathlib.Path) -> int:
 
 
 def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None,
-                             threads: int = 0, genome: str | None = None):
+                             threads: int = 0, genome: str | None = None, cell=None):
     """action=test's figures: the run's candidates (its checkpoint's population and its champions,
     as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated, on
-    `threads` (0: every core); with `genome` (test.genome), that one individual, not selected.
+    `threads` (0: every core); with `genome` (test.genome) or `cell` (test.cell: a quality-diversity
+    run's elite of that cell, or the best), that one individual, not selected.
     Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
     from . import checkpoint, selection
 
@@ -45,8 +49,11 @@ def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, 
     stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
     state = stored["algorithm"] if stored else {}
     curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()
-    if genome is not None:
-        source, chosen = fixed_genome(genome, record, experiment, state)
+    if genome is not None and cell is not None:
+        raise FarsaError(f"test.genome={genome} and test.cell={cell} each name the individual to test: give one")
+    if genome is not None or cell is not None:
+        source, chosen = fixed_genome(genome, record, experiment, state) if genome is not None else \
+            cell_genome(cell, record, experiment, state)
         picked = {"trials": 0, "winner": 0, "winner_source": source, "candidates": [{"source": source}]}
     else:
         found = selection.candidates(cfg, experiment.make_algorithm(), state, record.best)

@@ -93,3 +93,42 @@ def fixed_genome(spec: str, record: RunRecord, experiment, state: dict) -> tuple
         have = f"candidates 0..{len(found) - 1}" if len(found) else "no checkpoint with a final population"
         raise FarsaError(f"test.genome={spec}: {record.dir} has {have}; or use generation:K")
     return f"final candidate {k}", np.asarray(found[k], dtype=float)
+
+
+def cell_elites(algorithm, state: dict) -> list[tuple[tuple[int, ...], float, np.ndarray]]:
+    """A quality-diversity run's elites by cell, fittest first: (grid cell, fitness, genome)."""
+    from ..grid import cell_of
+    from ..interfaces import QualityDiversity
+
+    if not isinstance(algorithm, QualityDiversity) or not state.get("space"):
+        return []
+    archive = algorithm.archive(state)
+    cells = cell_of(archive["descriptors"], archive["bounds"], archive["cells"])
+    found = [(tuple(int(i) for i in cell), float(f), g) for cell, f, g in zip(cells, archive["fitness"], algorithm.elites(state))]
+    return sorted(found, key=lambda e: -e[1])
+
+
+def cell_genome(spec, record: RunRecord, experiment, state: dict) -> tuple[str, np.ndarray]:
+    """test.cell: (its source, the genome) for a cell's elite, [i, j] (grid indices), or best."""
+    algorithm = experiment.make_algorithm()
+    elites = cell_elites(algorithm, state)
+    if not elites:
+        why = "has no archive in its checkpoint yet" if state else "has no checkpoint"
+        raise FarsaError(f"test.cell={spec}: {record.dir} {why}; test.cell needs a quality-diversity run "
+                         f"(algorithm=map_elites, cma_me or novelty; this run's is {algorithm.name})")
+    if str(spec) == "best":
+        cell, fitness, genome = elites[0]
+        return f"the best elite (cell {list(cell)}, fitness {fitness:.4g})", np.asarray(genome, dtype=float)
+    dims, cells = len(elites[0][0]), algorithm.archive(state)["cells"]
+    try:
+        wanted = tuple(int(i) for i in spec)
+    except (TypeError, ValueError):
+        wanted = ()
+    if len(wanted) != dims or not all(0 <= i < cells for i in wanted):
+        raise FarsaError(f"test.cell={spec}: give best, or {dims} grid indices in 0..{cells - 1}, e.g. test.cell=[{','.join(['0'] * dims)}]")
+    for cell, fitness, genome in elites:
+        if cell == wanted:
+            return f"the elite of cell {list(cell)} (fitness {fitness:.4g})", np.asarray(genome, dtype=float)
+    filled = ", ".join(str(list(cell)) for cell, _, _ in elites[:8])
+    raise FarsaError(f"test.cell={spec}: that cell is empty; the fittest filled ones: {filled}"
+                     f"{' ...' if len(elites) > 8 else ''} (or test.cell=best)")
