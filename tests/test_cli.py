@@ -23,7 +23,7 @@ def test_compile_prints_the_graph_and_exits_0(tmp_path):
     [
         ("task.trails=3", "unknown key 'task.trails' (did you mean 'task.trials'?)"),
         ("task.trials=abc", "bad value for 'task.trials'"),
-        ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: backprop, cmaes, generational, map_elites, nsga2, openai_es, steady_state, xnes"),
+        ("algorithm=cma", "unknown algorithm 'cma' (did you mean 'cmaes'?); available: backprop, cma_me, cmaes, generational, map_elites, novelty, nsga2, openai_es, steady_state, xnes"),
         ("task.encodings.unsteady.sensors.0.name=sonar",
          "unknown sensor 'sonar'; available: ground, image_offset, infrared, joint_position, light, linear_camera, "
          "relative_position, signal_receiver, touch, traction, wheel_speed"),

@@ -241,7 +241,9 @@ ALGORITHMS = components("algorithm")
 
 @pytest.mark.parametrize("kind, name", ALGORITHMS, ids=ids(ALGORITHMS))
 def test_every_algorithm_improves_and_resumes_bit_for_bit_from_its_checkpointed_state(kind, name, tmp_path):
-    cls, cfg = component_config("algorithm", {"name": name, "generations": 12}, "algorithm")
+    # novelty search improves fitness only when it counts it (pure novelty ignores it: test_quality_diversity)
+    extra = {"objectives": "novelty_fitness"} if name == "novelty" else {}
+    cls, cfg = component_config("algorithm", {"name": name, "generations": 12, **extra}, "algorithm")
     target = np.linspace(-2, 2, 10)
 
     def fitness(params):

@@ -69,6 +69,11 @@ KILLED = {
     # MAP-Elites through pyribs: its archive rebuilt from the checkpoint's arrays each generation
     "map_elites-kinematic2d": (["+robot=khepera", "+task=phototaxis", "algorithm=map_elites", "algorithm.generations=10",
                                 "task.duration_s=4"], 5),
+    # CMA-ME: each emitter's CMA-ES set back on pyribs's objects from the checkpoint's arrays
+    "cma_me-kinematic2d": (["+robot=khepera", "+task=phototaxis", "algorithm=cma_me", "algorithm.generations=10",
+                            "task.duration_s=4"], 5),
+    "novelty-kinematic2d": (["+robot=khepera", "+task=phototaxis", "algorithm=novelty", "algorithm.generations=10",
+                             "task.duration_s=4"], 5),
 }
 
 
@@ -77,7 +82,8 @@ SLOW_KILLED = ("generational", "xnes", "openai_es", "nsga2", "backprop")
 KILLED |= {f"{name}-kinematic": (RUN + [f"algorithm={name}"], 7) for name in SLOW_KILLED}
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.split("-")[0] in SLOW_KILLED else c for c in KILLED])
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.split("-")[0] in SLOW_KILLED + ("novelty",) else c
+                                  for c in KILLED])
 def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     args, kill_after = KILLED[case]
     whole = run_farsa(args + [f"hydra.run.dir={tmp_path / 'whole'}"], cwd=tmp_path)
@@ -102,7 +108,7 @@ def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     assert replays[0] == replays[1] and replays[0]
     if "curriculum" in case:
         assert [r["trials"] for r in records] == [2, 3, 4, 5, 6, 7, 7]  # it moved, through the kill
-    if "map_elites" in case:  # the archive, generation by generation, as if never killed
+    if "map_elites" in case or "cma_me" in case or "novelty" in case:  # the archive, generation by generation, as if never killed
         assert open_run(run_dir).archives == open_run(tmp_path / "whole").archives
 
 

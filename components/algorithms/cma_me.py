@@ -68,9 +68,10 @@ class CmaMe(RibsArchive):
         return kept
 
     def logged(self, state: dict) -> dict:
-        extra = {"restarts": int(state["es_restarts"].sum()), "sigma": round(float(state["es_sigma"].mean()), 6)} \
-            if "es_restarts" in state else {}
-        return super().logged(state) | extra
+        """The archive's figures, the emitters' restarts so far and their mean step size."""
+        adapted = "es_restarts" in state  # not before the first generation the emitters ask
+        return super().logged(state) | {"restarts": int(state["es_restarts"].sum()) if adapted else 0,
+                                        "sigma": round(float(state["es_sigma"].mean()), 6) if adapted else self.cfg.sigma}
 
     def describe(self) -> dict:
         return super().describe() | {"emitters": f"{self.cfg.emitters} CMA-ES improvement emitters (pyribs cma_es, 2imp ranker)"}

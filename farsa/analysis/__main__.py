@@ -12,7 +12,7 @@ import sys
 
 from ..errors import FarsaError
 from ..study import analyses
-from . import archive, fitness, lesion, neurons, video
+from . import archive, coverage, fitness, lesion, neurons, video
 
 COMMANDS = {
     "fitness": fitness,
@@ -20,6 +20,7 @@ COMMANDS = {
     "replay": video,
     "lesion": lesion,
     "archive": archive,
+    "coverage": coverage,
     **analyses(),
 }
 
