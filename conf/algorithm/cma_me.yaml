@@ -9,6 +9,6 @@ generations: 1000
 cells: 10
 emitters: 2
 batch_size: 20
-sigma: 1.5  # a sixth of the genome's range: at 0.5 the emitters stayed near their start (47 of 100 phototaxis cells in 40 generations, against 54)
+sigma: 1.5  # each CMA-ES's first step: at 0.5 they stayed near their start (docs/concepts/algorithms.md)
 candidates: 20
 weight_range: 5.0
