@@ -59,9 +59,39 @@ def test_the_heat_map_draws_every_filled_cell(phototaxis_run, tmp_path):
     assert coverage["x"] == [1, 2, 3, 4, 5, 6] and coverage["y"][-1] == pytest.approx(len(archive["fitness"]))
 
 
-def test_a_task_without_descriptors_is_refused_by_name():
-    with pytest.raises(FarsaError, match="task=obstacle_avoidance declares none .tasks with them: phototaxis, reach_grasp."):
+def test_every_task_declares_descriptors_and_one_without_is_refused_by_name(monkeypatch):
+    """Every shipped task describes its behaviour; a task that did not would be refused by name at
+    compile time (here an ability no task has stands in for WithDescriptors)."""
+    import abc
+
+    from farsa import experiment, interfaces, registry
+
+    assert all(issubclass(registry.lookup("task", name), interfaces.WithDescriptors) for name in registry.available("task"))
+    for args in (["+robot=epuck", "+task=obstacle_avoidance"], ["+robot=icub", "+task=reach"], ["+robot=marxbot", "+task=aggregation"]):
+        compiled = farsa.compile(farsa.compose(args))
+        names = [name for name, _, _ in compiled.task.descriptor_space()]
+        assert names in (["end_x", "end_y"], ["palm_x", "palm_z"]), names
+    monkeypatch.setattr(experiment, "WithDescriptors", type("Unheard", (abc.ABC,), {}))
+    with pytest.raises(FarsaError, match=r"^algorithm=map_elites keeps an archive over behaviour descriptors; "
+                                         r"task=obstacle_avoidance declares none \(tasks with them: \)$"):
         farsa.compile(farsa.compose(["+robot=epuck", "+task=obstacle_avoidance", "algorithm=map_elites"]))
+    with pytest.raises(FarsaError, match=r"^log.behaviours=true logs each individual's behaviour descriptors; task=reach declares none"):
+        farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "log.behaviours=true"]))
+
+
+def test_the_reach_and_the_group_tasks_are_described_by_where_they_end(tmp_path):
+    """The reach: where the palm ends (x and z, over the targets' box); aggregation: the group's centre."""
+    reach = run_farsa(["+robot=icub", "+task=reach", "algorithm=map_elites", "algorithm.generations=2", "algorithm.batch_size=5",
+                       "task.trials=4", "task.duration_s=1", f"hydra.run.dir={tmp_path / 'reach'}"], cwd=tmp_path)
+    assert reach.returncode == 0, reach.stderr[-2000:]
+    archive = open_run(tmp_path / "reach").archive
+    (xlo, xhi), (zlo, zhi) = archive["bounds"]
+    assert archive["names"] == ["palm_x", "palm_z"] and xlo < -0.4 < 0.28 < xhi and zlo < -0.18 < 0.46 < zhi
+    assert len(archive["fitness"]) >= 2
+    group = run_farsa(["+robot=marxbot", "+task=aggregation", "algorithm=novelty", "algorithm.generations=2", "algorithm.population=6",
+                       "task.trials=2", "task.duration_s=2", f"hydra.run.dir={tmp_path / 'group'}"], cwd=tmp_path)
+    assert group.returncode == 0, group.stderr[-2000:]
+    assert open_run(tmp_path / "group").archive["names"] == ["end_x", "end_y"]
 
 
 @pytest.mark.slow

@@ -74,7 +74,10 @@ KILLED = {
                             "task.duration_s=4"], 5),
     "novelty-kinematic2d": (["+robot=khepera", "+task=phototaxis", "algorithm=novelty", "algorithm.generations=10",
                              "task.duration_s=4"], 5),
+    # issue 27's must-show, as a user types it: MAP-Elites on the grasp, killed after its first generation
+    "map_elites-grasp-dynamic": (["+robot=icub", "+task=reach_grasp", "algorithm=map_elites", "algorithm.generations=3"], 1),
 }
+SLOW_CASES = ("novelty-kinematic2d", "map_elites-grasp-dynamic")
 
 
 # every other algorithm, its state checkpointed as it is: slow checks
@@ -82,7 +85,7 @@ SLOW_KILLED = ("generational", "xnes", "openai_es", "nsga2", "backprop")
 KILLED |= {f"{name}-kinematic": (RUN + [f"algorithm={name}"], 7) for name in SLOW_KILLED}
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.split("-")[0] in SLOW_KILLED + ("novelty",) else c
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.split("-")[0] in SLOW_KILLED or c in SLOW_CASES else c
                                   for c in KILLED])
 def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     args, kill_after = KILLED[case]
@@ -108,7 +111,7 @@ def test_kill_9_then_resume_is_bit_identical(tmp_path, case):
     assert replays[0] == replays[1] and replays[0]
     if "curriculum" in case:
         assert [r["trials"] for r in records] == [2, 3, 4, 5, 6, 7, 7]  # it moved, through the kill
-    if "map_elites" in case or "cma_me" in case or "novelty" in case:  # the archive, generation by generation, as if never killed
+    if case.startswith(("map_elites", "cma_me", "novelty")):  # the archive, generation by generation, as if never killed
         assert open_run(run_dir).archives == open_run(tmp_path / "whole").archives
 
 

@@ -14,10 +14,10 @@ from typing import Any, List
 
 import numpy as np
 
-from farsa.interfaces import Task, TaskConfig, Team
+from farsa.interfaces import Task, TaskConfig, Team, WithDescriptors
 from farsa.errors import FarsaError
 
-from ..sensors._planar import free_joint_adr
+from ..sensors._planar import free_joint_adr, poses
 from farsa.ranges import ranged
 
 
@@ -39,8 +39,9 @@ class ArenaTaskConfig(TaskConfig):
     actuators: List[Any] = dataclasses.field(default_factory=list)  # and in its output order
 
 
-class ArenaTask(Task):
-    """A task in a walled square arena; subclasses add props, `step`, `score` and `report`."""
+class ArenaTask(Task, WithDescriptors):
+    """A task in a walled square arena; subclasses add props, `step`, `score` and `report`. Their
+    scores' details carry where the robots end (`end_position`): the behaviour descriptors."""
 
     worst_trial_fitness = 0.0
 
@@ -76,6 +77,18 @@ class ArenaTask(Task):
             prop = body.add("body", name=name, mocap=True, pos=[0, 0, 0])
             prop.add("geom", name=name, type="cylinder", size=[radius, c.wall_height / 2], pos=[0, 0, c.wall_height / 2],
                      rgba=rgba)
+
+    def end_position(self, sim) -> dict:
+        """Where the robots' centre (one robot's: where it is) is at the trial's end: end_x, end_y."""
+        x, y, _ = poses(sim.qpos, self.root_adr)  # (nsim, robots)
+        return {"end_x": x.mean(axis=1), "end_y": y.mean(axis=1)}
+
+    def descriptor_space(self) -> list[tuple[str, float, float]]:
+        """Where the robots' centre ends, on average over the trials, in the arena."""
+        return [("end_x", -self.half_side, self.half_side), ("end_y", -self.half_side, self.half_side)]
+
+    def descriptors(self, per_trial: np.ndarray, details: dict) -> np.ndarray:
+        return np.stack([details["end_x"].mean(axis=1), details["end_y"].mean(axis=1)], axis=1)
 
     def prop_geoms(self) -> list[tuple[str, float, list]]:
         """(name, radius, rgba) of the task's upright cylinders, each a mocap body placed per trial."""

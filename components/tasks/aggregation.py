@@ -58,7 +58,7 @@ class Aggregation(ArenaTask):
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / (self.trial_steps - self.first_scored)
-        return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy()}
+        return fitness, {"final_spread_m": self.spread.copy(), "start_spread_m": self.start_spread.copy(), **self.end_position(sim)}
 
     headline = "mean_final_spread_m"
     headline_higher_is_better = False

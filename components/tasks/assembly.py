@@ -72,7 +72,7 @@ class Assembly(ArenaTask):
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
-        return fitness, {"holding_fraction": fitness.copy(), "holding_at_end": self.held.copy()}
+        return fitness, {"holding_fraction": fitness.copy(), "holding_at_end": self.held.copy(), **self.end_position(sim)}
 
     headline = "mean_holding_fraction"
 

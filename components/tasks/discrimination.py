@@ -51,7 +51,7 @@ class Discrimination(ArenaTask):
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.near_steps / self.trial_steps
-        return fitness, {"near_steps": self.near_steps.copy(), "collided": ~self.alive}
+        return fitness, {"near_steps": self.near_steps.copy(), "collided": ~self.alive, **self.end_position(sim)}
 
     headline = "mean_near_fraction"
 

@@ -59,7 +59,7 @@ class ObstacleAvoidance(ArenaTask):
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
         fitness = self.total / self.trial_steps
-        return fitness, {"phi": fitness.copy(), "collided": self.collided(sim)}
+        return fitness, {"phi": fitness.copy(), "collided": self.collided(sim), **self.end_position(sim)}
 
     headline = "mean_phi"
 

@@ -13,7 +13,6 @@ import dataclasses
 import numpy as np
 
 from farsa.errors import FarsaError
-from farsa.interfaces import WithDescriptors
 from farsa.registry import register
 
 from ..sensors._planar import poses
@@ -28,7 +27,7 @@ class PhototaxisConfig(ArenaTaskConfig):
 
 
 @register("task", "phototaxis")
-class Phototaxis(ArenaTask, WithDescriptors):
+class Phototaxis(ArenaTask):
     Config = PhototaxisConfig
 
     def __init__(self, cfg):
@@ -49,16 +48,8 @@ class Phototaxis(ArenaTask, WithDescriptors):
         self.near_steps += self.alive & (distance < self.near)
 
     def score(self, sim, trials, curriculum) -> tuple[np.ndarray, dict]:
-        x, y, _ = poses(sim.qpos, self.root_adr)
         return self.near_steps / self.trial_steps, {"near_steps": self.near_steps.copy(), "collided": ~self.alive,
-                                                    "end_x": x[:, 0].copy(), "end_y": y[:, 0].copy()}
-
-    def descriptor_space(self) -> list[tuple[str, float, float]]:
-        """Where the robot ends, on average over its trials, in the arena."""
-        return [("end_x", -self.half_side, self.half_side), ("end_y", -self.half_side, self.half_side)]
-
-    def descriptors(self, per_trial: np.ndarray, details: dict) -> np.ndarray:
-        return np.stack([details["end_x"].mean(axis=1), details["end_y"].mean(axis=1)], axis=1)
+                                                    **self.end_position(sim)}
 
     headline = "mean_near_fraction"
 

@@ -18,7 +18,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from farsa.interfaces import Kernel, Task, TaskConfig, WithObjectives, WithTeacher, kernel_function
+from farsa.interfaces import Kernel, Task, TaskConfig, WithDescriptors, WithObjectives, WithTeacher, kernel_function
 from farsa.errors import FarsaError, closest
 from farsa.registry import register
 from farsa.ranges import ranged
@@ -117,7 +117,7 @@ def sphere_jitter(rng: np.random.Generator, n: int, diameter: float) -> np.ndarr
 
 
 @register("task", "reach")
-class Reach(Task, WithTeacher, WithObjectives):
+class Reach(Task, WithTeacher, WithObjectives, WithDescriptors):
     Config = ReachConfig
     worst_trial_fitness = 0.0  # an unstable simulation's trial scores this
 
@@ -224,7 +224,17 @@ class Reach(Task, WithTeacher, WithObjectives):
         threshold = curriculum.get("threshold_m", 0.0)
         if threshold > 0:
             fitness[distance < threshold] = 1.0
-        return fitness, {"distance": distance}
+        palm = sim.site_xpos[:, self.hand_site]
+        return fitness, {"distance": distance, "palm_x": palm[:, 0].copy(), "palm_z": palm[:, 2].copy()}
+
+    def descriptor_space(self) -> list[tuple[str, float, float]]:
+        """Where the palm ends, on average over the trials, across and up (the targets' two widest
+        spans, x and z, 5 cm beyond them)."""
+        low, high = self.reachable_targets.min(axis=0) - 0.05, self.reachable_targets.max(axis=0) + 0.05
+        return [("palm_x", float(low[0]), float(high[0])), ("palm_z", float(low[2]), float(high[2]))]
+
+    def descriptors(self, per_trial: np.ndarray, details: dict) -> np.ndarray:
+        return np.stack([details["palm_x"].mean(axis=1), details["palm_z"].mean(axis=1)], axis=1)
 
     # -- curriculum ---------------------------------------------------------------------
     def initial_curriculum(self) -> dict:

@@ -7,13 +7,17 @@ of each cell's best fitness) and the best fitness, by evaluations spent. So a GA
 measured as a MAP-Elites run is, on the same cells. The markdown table gives each run's
 figures at its end, its post-evaluated headline (and, for a task that reports by area, each
 area's), and each algorithm's mean and spread; the plot gives coverage and QD score against
-evaluations, one line per run, coloured by algorithm.
+evaluations, one line per run, coloured by algorithm. With --elites K each quality-diversity
+run's K fittest elites (from its checkpoint) are post-evaluated too, and a third table gives
+the best of them overall and in each area: whether any elite does what the selected one does
+not (does any grasp elite hold in areas 1 and 2?).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .. import registry
 from ..errors import FarsaError
 from ..grid import coverage_and_qd_score
 from .plots import figure, headline, load_runs, output_path, save
@@ -22,6 +26,7 @@ from .plots import figure, headline, load_runs, output_path, save
 def add_arguments(parser) -> None:
     parser.add_argument("runs", nargs="+", help="sweep dirs or run dirs, each run with log.behaviours=true")
     parser.add_argument("--cells", type=int, default=10, help="grid cells along each descriptor (default 10, as the QD algorithms')")
+    parser.add_argument("--elites", type=int, default=0, help="post-evaluate each QD run's K fittest elites too (default 0: none)")
 
 
 def curves(run, cells: int) -> dict:
@@ -73,6 +78,41 @@ def table(runs, measured: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def elite_reports(run, count: int) -> list[dict]:
+    """The post-evaluations of a quality-diversity run's `count` fittest elites, each with its cell."""
+    from ..runs import checkpoint
+    from ..runs.rerun import cell_elites, rebuild
+
+    if not (run.dir / checkpoint.NAME).exists():
+        return []
+    stored = checkpoint.load(run.dir)
+    experiment = rebuild(run)
+    found = cell_elites(experiment.make_algorithm(), stored["algorithm"])[:count]
+    return [experiment.post_evaluate(genome, curriculum=stored["curriculum"]) | {"cell": list(cell)} for cell, _, genome in found]
+
+
+def elites_table(runs, count: int) -> str:
+    rows, areas = [], set()
+    for r in runs:
+        reports = elite_reports(r, count)
+        if reports:
+            rows.append((r, reports))
+            areas |= {a for report in reports for a in by_area(report)}
+    if not rows:
+        return ""
+    areas = sorted(areas)
+    head = ["algorithm", "seed", "elites re-tested", "best elite (cell)"] + [f"best in {a.replace('_', ' ')}" for a in areas]
+    lines = ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r, reports in rows:
+        figure_ = headline(r)
+        sign = 1 if registry.lookup("task", r.config.task.name).headline_higher_is_better else -1
+        best = max(reports, key=lambda report: sign * report[figure_])
+        cells = [r.config.algorithm.name, str(r.config.seed), str(len(reports)), f"{figure_} {best[figure_]:.4g} ({best['cell']})"]
+        cells += [f"{max(by_area(report).get(a, float('nan')) for report in reports):.0f}" for a in areas]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def run(args) -> list:
     runs, where = load_runs(args.runs)
     if args.cells < 1:
@@ -81,7 +121,7 @@ def run(args) -> list:
     out = output_path(args.out, where, "coverage.png")
     out.parent.mkdir(parents=True, exist_ok=True)
     md = out.with_suffix(".md")
-    md.write_text(table(runs, measured))
+    md.write_text(table(runs, measured) + (elites_table(runs, args.elites) if args.elites > 0 else ""))
     fig, axes = figure(1, 2, size=(12.0, 4.5))
     names, labelled = sorted({r.config.algorithm.name for r in runs}), set()
     for r, m in zip(runs, measured):
