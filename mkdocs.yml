@@ -51,6 +51,7 @@ nav:
       - Studies: studies/index.md
       - "The paper: Massera et al. 2014": studies/massera2014.md
       - Wheeled robots: studies/wheeled.md
+      - Quality diversity: studies/quality-diversity.md
   - API reference:
       - farsa: reference/farsa.md
       - Interfaces: reference/interfaces.md
