@@ -5,6 +5,7 @@ defaults:
   - network: layered
   - algorithm: steady_state
   - evaluator: local  # where evaluations run: local (this process) | ray (workers on a Ray cluster)
+  - logger: null      # a tracker mirroring the run log: tensorboard | wandb | mlflow (pip install -e ".[trackers]")
   - _self_
 
 seed: 1

@@ -283,7 +283,7 @@ def key_help(cfg) -> dict[str, str]:
     robot, task = (cfg.get("robot") or {}).get("name"), (cfg.get("task") or {}).get("name")
     if (root / PRESET_GROUP / f"{robot}_{task}.yaml").is_file():  # the preset's keys are global (@package _global_)
         sources.append(("", root / PRESET_GROUP / f"{robot}_{task}.yaml"))
-    for group in ("robot", "task", "network", "algorithm", "engine", "evaluator"):
+    for group in ("robot", "task", "network", "algorithm", "engine", "evaluator", "logger"):
         name = (cfg.get(group) or {}).get("name")
         if name and (root / group / f"{name}.yaml").is_file():
             sources.append((f"{group}.", root / group / f"{name}.yaml"))

@@ -65,6 +65,20 @@ def _log_path(run_dir: pathlib.Path) -> pathlib.Path:
     return run_dir / f"run.part{part:02d}.mcap"
 
 
+def mirror(cfg, run_dir: pathlib.Path, resumed: bool):
+    """The run log's mirror in the tracker cfg.logger names, or None."""
+    if not cfg.get("logger"):
+        return None
+    from omegaconf import OmegaConf
+
+    from .runlog import Mirror
+    from .schema import component_config
+
+    cls, logger_cfg = component_config("logger", cfg.logger, "logger")
+    name = f"{run_dir.parent.name}/{run_dir.name}" if run_dir.name.isdigit() else run_dir.name  # a sweep's job: sweep/N
+    return Mirror(cls(logger_cfg), run_dir, name, OmegaConf.to_container(cfg, resolve=True), resumed)
+
+
 def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, resume: bool = False) -> dict:
     """Evolve for algorithm.generations, logging and checkpointing into run_dir if given.
 
@@ -97,7 +111,8 @@ def evolve(experiment, run_dir=None, overrides=(), post_evaluate: bool = True, r
             if len(history) != start:
                 log.warning("the run log in %s holds %d of the %d generations before the checkpoint; the rest are not in "
                             "the history", run_dir, len(history), start)
-        runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start)
+        runlog = RunLog(_log_path(run_dir), resolved_yaml(cfg), list(overrides), experiment.xml, first_start,
+                        mirror=mirror(cfg, run_dir, resume))
         replays = ReplayPolicy(cfg.replay, experiment, run_dir, runlog.run_start_ns, generations)
         replays.best = max((h["best"] for h in history), default=-np.inf)  # a resumed run's replays: as if never stopped
     result = {}

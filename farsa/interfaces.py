@@ -745,5 +745,37 @@ class Evaluator(Component, abc.ABC):
 
 
 # the base each registered kind must derive from
+# -- logger ------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class LoggerConfig(ComponentConfig):
+    name: str = ""
+
+
+class Logger(Component, abc.ABC):
+    """A mirror of the run log in an experiment tracker (TensorBoard, W&B, MLflow): the
+    generation records and the post-evaluation, as the run writes them. run.mcap stays the
+    record; a mirror that fails is warned about once and dropped (farsa.runlog.Mirror)."""
+
+    Config = LoggerConfig
+
+    @abc.abstractmethod
+    def start(self, run_dir, run_name: str, config: dict, resumed: bool) -> None:
+        """Open the tracker's run for `run_dir` (again, continuing it, where `resumed`)."""
+
+    @abc.abstractmethod
+    def generation(self, step: int, values: dict[str, float]) -> None:
+        """One generation's numbers (its /farsa/generation record's), at step = the generation."""
+
+    @abc.abstractmethod
+    def post_evaluation(self, step: int, values: dict[str, float]) -> None:
+        """The post-evaluation's numbers (its headline and the task's other figures)."""
+
+    @abc.abstractmethod
+    def close(self) -> None:
+        """Flush and close the tracker's run."""
+
+
 BASES = {"robot": Robot, "sensor": Sensor, "actuator": Actuator, "network": Network, "neuron": Neuron,
-         "algorithm": Algorithm, "task": Task, "engine": Engine, "evaluator": Evaluator}
+         "algorithm": Algorithm, "task": Task, "engine": Engine, "evaluator": Evaluator, "logger": Logger}

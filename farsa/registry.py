@@ -12,7 +12,7 @@ from importlib import metadata
 
 from .errors import FarsaError, UnknownComponentError, closest
 
-KINDS = ("robot", "sensor", "actuator", "network", "neuron", "algorithm", "task", "engine", "evaluator")
+KINDS = ("robot", "sensor", "actuator", "network", "neuron", "algorithm", "task", "engine", "evaluator", "logger")
 ENTRY_POINT_GROUP = "farsa.components"
 BUILTIN_PACKAGES = ("farsa.components", "farsa.robots")
 

@@ -85,10 +85,43 @@ def versions() -> dict[str, str]:
     return found
 
 
+class Mirror:
+    """A logger component (logger=tensorboard | wandb | mlflow) fed what the run log writes: each
+    generation's numbers and the post-evaluation's. The first failure is warned about once and
+    ends the mirror; the run, and its run.mcap, go on."""
+
+    def __init__(self, logger, run_dir, run_name: str, config: dict, resumed: bool):
+        self.logger, self.name = logger, logger.name
+        self._call("start", pathlib.Path(run_dir), run_name, config, resumed)
+
+    def _call(self, method: str, *args) -> None:
+        if self.logger is None:
+            return
+        try:
+            getattr(self.logger, method)(*args)
+        except Exception as err:  # noqa: BLE001 - a tracker's trouble is never the run's
+            import logging
+
+            logging.getLogger("farsa").warning("logger=%s failed (%s: %s); the run goes on without it, its run.mcap "
+                                               "keeps everything", self.name, type(err).__name__, str(err).splitlines()[0] if str(err) else "")
+            self.logger = None
+
+    def write(self, topic: str, payload: dict) -> None:
+        numbers = {k: float(v) for k, v in payload.items()
+                   if isinstance(v, (int, float)) and not isinstance(v, bool) and k != "generation"}
+        if topic == "/farsa/generation":
+            self._call("generation", int(payload["generation"]), numbers)
+        elif topic == "/farsa/post_evaluation":
+            self._call("post_evaluation", int(payload.get("generation", 0)), numbers)
+
+    def close(self) -> None:
+        self._call("close")
+
+
 class RunLog:
     def __init__(self, path: pathlib.Path, config_yaml: str, overrides: list[str], model_xml: str | None = None,
-                 run_start_ns: int | None = None):
-        self.path = pathlib.Path(path)
+                 run_start_ns: int | None = None, mirror: Mirror | None = None):
+        self.path, self.mirror = pathlib.Path(path), mirror
         self.file = open(self.path, "xb")  # never overwrite an earlier run
         self.writer = Writer(self.file, compression=CompressionType.ZSTD)
         self.writer.start(profile="farsa", library=f"farsa {versions()['farsa']}")
@@ -111,6 +144,8 @@ class RunLog:
     def write(self, topic: str, payload: dict) -> None:
         now = time.time_ns()
         self.writer.add_message(self.channels[topic], log_time=now, data=json.dumps(payload).encode(), publish_time=now)
+        if self.mirror is not None:
+            self.mirror.write(topic, payload)
 
     def flush(self) -> None:
         self.writer.flush()
@@ -119,6 +154,8 @@ class RunLog:
     def finish(self) -> None:
         if self.file.closed:
             return
+        if self.mirror is not None:
+            self.mirror.close()
         self.writer.finish()
         self.file.flush()
         os.fsync(self.file.fileno())

@@ -22,7 +22,7 @@ from .errors import ConfigKeyError, closest
 from .ranges import check_ranges, float_paths, override_text, promote_ints, ranged, undeclared  # noqa: F401 (the schema's API)
 
 GROUP_KINDS = {"robot": "robot", "task": "task", "network": "network", "algorithm": "algorithm", "engine": "engine",
-              "evaluator": "evaluator"}
+              "evaluator": "evaluator", "logger": "logger"}
 
 
 @dataclasses.dataclass
@@ -80,6 +80,7 @@ class FarsaConfig:
     algorithm: Any = None
     engine: Any = None
     evaluator: Any = None
+    logger: Any = None  # a tracker that mirrors the run log (logger=tensorboard | wandb | mlflow); null: none
 
 
 ACTIONS = ("evolve", "compile", "test")
