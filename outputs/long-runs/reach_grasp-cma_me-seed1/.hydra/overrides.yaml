@@ -1,0 +1,8 @@
+- algorithm=cma_me
+- algorithm.generations=300
+- log.behaviours=true
+- seed=1
+- engine.threads=1
+- algorithm.generations=150
+- resume=true
+- +experiment=icub_reach_grasp
