@@ -1,4 +1,5 @@
 # The paper's claims, each beside the run-log figure that measures it (python -m farsa.study massera2014 RUNS...).
+# Each measures the paper's GA (algorithm.name: steady_state): the other algorithms' runs kept beside it (CMA-ES, CMA-ME) are not its replications.
 title: "Massera, Ferrauto, Gigliotta & Nolfi (2014), Designing adaptive humanoid robots through the FARSA open-source framework, Adaptive Behavior 22(4)"
 reference: paper
 # python -m farsa.analysis COMMAND: the paper's own figures, from run logs (one module each, here)
@@ -12,15 +13,15 @@ claims:
     reference: 90.0
     reference_text: "close to optimal (read as >= 90 %)"
     unit: "% of 2304 targets within 5 cm"
-    measured: {match: {task.name: reach, task.encoding: unsteady}, figure: reached_percent, take: highest}
+    measured: {match: {algorithm.name: steady_state, task.name: reach, task.encoding: unsteady}, figure: reached_percent, take: highest}
     budget: {generations: 5000, replications: 6}
   - id: reach-unsteady-beats-steady
     source: "section 4.2, Fig. 2: unsteady 'significantly outperform[s]' steady"
     kind: above
     reference_text: "unsteady > steady"
     unit: "% of 2304 targets within 5 cm, best run of each"
-    measured: {match: {task.name: reach, task.encoding: unsteady}, figure: reached_percent, take: highest}
-    against: {match: {task.name: reach, task.encoding: steady}, figure: reached_percent, take: highest}
+    measured: {match: {algorithm.name: steady_state, task.name: reach, task.encoding: unsteady}, figure: reached_percent, take: highest}
+    against: {match: {algorithm.name: steady_state, task.name: reach, task.encoding: steady}, figure: reached_percent, take: highest}
     budget: {generations: 5000, replications: 6}
   - id: reach-incremental-no-difference
     source: "section 4.2: incremental against not 'does not reveal significant differences'"
@@ -28,8 +29,8 @@ claims:
     tolerance: 10.0  # percentage points between the best runs: our reading of 'no significant difference'
     reference_text: "incremental ~ not incremental (within 10 points)"
     unit: "% of 2304 targets within 5 cm, best run of each"
-    measured: {match: {task.name: reach, task.incremental: true}, figure: reached_percent, take: highest}
-    against: {match: {task.name: reach, task.incremental: false}, figure: reached_percent, take: highest}
+    measured: {match: {algorithm.name: steady_state, task.name: reach, task.incremental: true}, figure: reached_percent, take: highest}
+    against: {match: {algorithm.name: steady_state, task.name: reach, task.incremental: false}, figure: reached_percent, take: highest}
     budget: {generations: 5000, replications: 6}
   - id: grasp-best-replication
     source: "section 5, Table 2: the best replication grasps and holds 77 % of 100 balls"
@@ -37,7 +38,7 @@ claims:
     reference: 77.0
     reference_text: "77 %"
     unit: "% of 100 fresh balls held at the paper's test (10 steps without the table)"
-    measured: {match: {task.name: reach_grasp}, figure: success_rate, scale: 100, take: highest}
+    measured: {match: {algorithm.name: steady_state, task.name: reach_grasp}, figure: success_rate, scale: 100, take: highest}
     also: [held_long_rate, lifted_rate]  # farsa's stricter measures, shown beside it
     budget: {generations: 2000, replications: 5}
   - id: grasp-worst-replication
@@ -46,7 +47,7 @@ claims:
     reference: 50.0
     reference_text: "50 % (the worst of five)"
     unit: "% of 100 fresh balls, the worst run"
-    measured: {match: {task.name: reach_grasp}, figure: success_rate, scale: 100, take: lowest}
+    measured: {match: {algorithm.name: steady_state, task.name: reach_grasp}, figure: success_rate, scale: 100, take: lowest}
     budget: {generations: 2000, replications: 5}
   - id: reach-simulation-speed
     source: "section 3: one core simulates the reach at 116x real time"
