@@ -18,6 +18,7 @@ stays readable up to its last generation; finish() writes the index.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import pathlib
 import platform
@@ -100,8 +101,6 @@ class Mirror:
         try:
             getattr(self.logger, method)(*args)
         except Exception as err:  # noqa: BLE001 - a tracker's trouble is never the run's
-            import logging
-
             logging.getLogger("farsa").warning("logger=%s failed (%s: %s); the run goes on without it, its run.mcap "
                                                "keeps everything", self.name, type(err).__name__, str(err).splitlines()[0] if str(err) else "")
             self.logger = None

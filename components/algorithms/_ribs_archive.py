@@ -12,6 +12,7 @@ uniformly (the descriptors' bounds come with its tell) and fills the empty archi
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 
 import numpy as np
@@ -43,9 +44,9 @@ def ribs():
 class RibsArchive(Algorithm, QualityDiversity):
     """Subclasses make the emitters (`make_emitters`) and keep what they adapt (`emitter_state`)."""
 
+    @abc.abstractmethod
     def make_emitters(self, archive, state: dict, seeds: list[int]) -> list:
         """This generation's pyribs emitters on `archive`, their adapted state restored from `state`."""
-        raise NotImplementedError
 
     def emitter_state(self, emitters: list) -> dict:
         """The arrays the emitters adapted (after a tell), to keep in the state; none by default."""

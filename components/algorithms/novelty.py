@@ -131,20 +131,21 @@ class Novelty(Algorithm, QualityDiversity):
                 np.concatenate([state["archive_fitness"], state["parent_fitness"]]),
                 np.concatenate([state["archive_descriptors"].reshape(-1, dims), state["parent_descriptors"].reshape(-1, dims)]))
 
-    def _view(self, state: dict) -> np.ndarray:
-        _, fitness, descriptors = self._kept(state)
+    def _view(self, state: dict, fitness: np.ndarray, descriptors: np.ndarray) -> np.ndarray:
+        """Each filled grid cell's fittest of what it keeps."""
         return best_per_cell(descriptors, fitness, [s[1:] for s in state["space"]], self.cfg.cells)
 
     def archive(self, state: dict) -> dict:
         """A grid over the descriptors, each filled cell's fittest of the archive and the parents."""
         _, fitness, descriptors = self._kept(state)
-        shown = self._view(state)
+        shown = self._view(state, fitness, descriptors)
         return {"names": [name for name, _, _ in state["space"]], "bounds": [[lo, hi] for _, lo, hi in state["space"]],
                 "cells": self.cfg.cells, "fitness": np.round(fitness[shown], 6).tolist(),
                 "descriptors": np.round(descriptors[shown], 6).tolist()}
 
     def elites(self, state: dict) -> np.ndarray:
-        return self._kept(state)[0][self._view(state)]
+        genomes, fitness, descriptors = self._kept(state)
+        return genomes[self._view(state, fitness, descriptors)]
 
     def candidates(self, state: dict) -> np.ndarray:
         genomes, fitness, _ = self._kept(state)

@@ -52,6 +52,12 @@ def by_area(post: dict) -> dict:
     return next((v for k, v in post.items() if k.endswith("_by_area") and isinstance(v, dict)), {})
 
 
+def spread(values) -> str:
+    """Mean +- standard deviation of the values given (None: not measured)."""
+    values = [v for v in values if v is not None]
+    return f"{np.mean(values):.3g} +- {np.std(values):.2g}" if values else ""
+
+
 def table(runs, measured: list[dict]) -> str:
     areas = sorted({a for r in runs if r.post_evaluation for a in by_area(r.post_evaluation)})
     head = (["algorithm", "seed", "generations", "evaluations", "best fitness", "coverage %", "QD score", "post-evaluated"]
@@ -69,9 +75,6 @@ def table(runs, measured: list[dict]) -> str:
         groups.setdefault(name, []).append((m, post.get(figure_)))
     lines += ["", "| algorithm | runs | best fitness | coverage % | QD score | post-evaluated |", "|---|---|---|---|---|---|"]
     for name, group in groups.items():
-        def spread(values):
-            values = [v for v in values if v is not None]
-            return f"{np.mean(values):.3g} +- {np.std(values):.2g}" if values else ""
         lines.append(f"| {name} | {len(group)} | {spread([m['best'][-1] for m, _ in group])} | "
                      f"{spread([100 * m['coverage'][-1] for m, _ in group])} | {spread([m['qd_score'][-1] for m, _ in group])} | "
                      f"{spread([p for _, p in group])} |")
