@@ -172,8 +172,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             _choose(page, "motor.0 torso_yaw", "drive")
             _slider(page, "motor.0 output", "0.25")
             time.sleep(0.5)
-            page.get_by_role("button", name="step", exact=True).click()
-            page.wait_for_function("() => document.body.innerText.includes('motors: 0.250')", timeout=30000)
+            _press_until(page, "ArrowRight", ("motors: 0.250",))  # a step (the right arrow) that raced the drive is taken again
             assert _motors(page)[0] == 0.25
             _choose(page, "motor.0 torso_yaw", "free")
             # lesion hidden.0 through the page and post-evaluate the genome on screen, intact and lesioned side by
