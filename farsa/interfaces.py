@@ -246,9 +246,11 @@ class PerSite(_OnePerPart):
 
 
 class Sensor(Device, abc.ABC):
+    bounds: ClassVar[tuple[float, float]] = (0.0, 1.0)  # what read can give: farsa.gym's observation space
+
     @abc.abstractmethod
     def read(self, sim, out: np.ndarray) -> None:
-        """Write this sensor's (rows, size) values, in [0, 1], into out."""
+        """Write this sensor's (rows, size) values, within `bounds`, into out."""
 
     def kernel(self) -> Kernel | None:
         """`read` for a block: function(lo, hi, site_xpos (nsite, 3, nsim), out (size, nsim), args) fills

@@ -38,29 +38,51 @@ class Rollout:
         observer, if given, is called as observer(step, sim, inputs, outputs) once before
         the first step (step -1, outputs None) and after every step.
         """
-        task = self.task
         individuals, count = len(params), len(next(iter(trials.values())))
         nsim = individuals * count
         rows = nsim * self.team.robots  # one network row per robot; a world's robots are consecutive
         if self._inputs is None or len(self._inputs) != rows:
             self._inputs = np.zeros((rows, self.network.n_in))
         inputs = self._inputs
-        sim.reset(self.qpos0)
-        task.reset(sim, trials, individuals)
-        sim.forward()
-        for device in (*self.sensors, *self.actuators):
-            device.reset(sim)
+        self.begin(sim, trials, individuals)
         if controller is None:
             self.network.load_team(params, self.team, count)
         steps_run = self._compiled(sim, inputs) if controller is None and observer is None else None
         if steps_run is None:
             steps_run = self._step_loop(sim, inputs, controller, observer)
-        per_trial, details = task.score(sim, trials, curriculum)
-        per_trial[sim.failed | ~np.isfinite(per_trial)] = task.worst_trial_fitness
+        per_trial, details = self.score(sim, trials, curriculum)
         per_trial = per_trial.reshape(individuals, count)
         details = {k: np.asarray(v).reshape(individuals, count) for k, v in details.items()}
         details["unstable"] = sim.failed.reshape(individuals, count).copy()
         return Evaluation(per_trial.sum(axis=1), per_trial, details, steps_run)
+
+    # the parts of a trial, which farsa.gym drives step by step too
+    def begin(self, sim: Simulation, trials: dict, individuals: int) -> None:
+        """Every simulation at its trial's start: the task's, then each device's."""
+        sim.reset(self.qpos0)
+        self.task.reset(sim, trials, individuals)
+        sim.forward()
+        for device in (*self.sensors, *self.actuators):
+            device.reset(sim)
+
+    def sense(self, sim: Simulation, inputs: np.ndarray) -> None:
+        """Every sensor's values into inputs (rows, n_in)."""
+        for sensor, sl in zip(self.sensors, self.sensor_slices):
+            sensor.read(sim, inputs[:, sl])
+
+    def act(self, sim: Simulation, outputs: np.ndarray, step: int, active: np.ndarray | None = None) -> None:
+        """Motor commands (rows, n_out) to the actuators, one step of the simulations in `active` (None:
+        all), and the task's record of it."""
+        for actuator, sl in zip(self.actuators, self.actuator_slices):
+            actuator.write(sim, outputs[:, sl])
+        sim.step(active)
+        self.task.step(sim, step)
+
+    def score(self, sim: Simulation, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
+        """The task's trial fitness per simulation as things stand, an unstable one's its worst, and its details."""
+        per_trial, details = self.task.score(sim, trials, curriculum)
+        per_trial[sim.failed | ~np.isfinite(per_trial)] = self.task.worst_trial_fitness
+        return per_trial, details
 
     def _compiled(self, sim: Simulation, inputs: np.ndarray) -> int | None:
         """The whole trials in the engine's compiled loop, where every part has a kernel; else None."""
@@ -79,13 +101,9 @@ class Rollout:
         if observer is not None:
             observer(-1, sim, inputs, None)
         for step in range(task.trial_steps):
-            for sensor, sl in zip(self.sensors, self.sensor_slices):
-                sensor.read(sim, inputs[:, sl])
+            self.sense(sim, inputs)
             outputs = controller(step, inputs, sim) if controller is not None else self.network.step_team(inputs)
-            for actuator, sl in zip(self.actuators, self.actuator_slices):
-                actuator.write(sim, outputs[:, sl])
-            sim.step(active)
-            task.step(sim, step)
+            self.act(sim, outputs, step, active)
             steps_run += nsim if active is None else len(active)
             if observer is not None:
                 observer(step, sim, inputs, outputs)

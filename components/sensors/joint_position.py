@@ -1,4 +1,5 @@
-"""Joint angles, each normalised over its range to [0, 1] (proprioception)."""
+"""Joint angles, each normalised over its range to [0, 1] (proprioception); a joint pressed past a
+limit (MuJoCo's are soft) reads a little beyond, as an encoder would, up to a tenth of its range."""
 
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ class JointPositionConfig(DeviceConfig):
 @register("sensor", "joint_position")
 class JointPosition(PerJoint, Sensor):
     Config = JointPositionConfig
+    bounds = (-0.1, 1.1)
 
     def bind(self, world) -> None:
         joints = [world.model.joint(world.qualified(j)) for j in self.cfg.joints]
@@ -29,3 +31,4 @@ class JointPosition(PerJoint, Sensor):
 
     def read(self, sim, out) -> None:
         np.multiply(sim.qpos[:, self.qpos_ids] - self.low, self.scale, out=out)
+        np.clip(out, *self.bounds, out=out)

@@ -1,0 +1,130 @@
+"""farsa.gym: every shipped experiment passes Gymnasium's checker, and an episode is farsa's trial."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import farsa
+import farsa.gym
+from farsa.errors import FarsaError
+
+# the overrides under which farsa's own trial runs its full length, as an episode does
+FULL_LENGTH = {"icub_reach": ["task.settle.steps=0"], "icub_reach_grasp": ["task.end_lost_trials=false"]}
+
+
+def _episode(env, seed, policy, options=None):
+    observation, info = env.reset(seed=seed, options=options)
+    observations, rewards = [observation], []
+    while True:
+        observation, reward, terminated, truncated, _ = env.step(policy(observation))
+        observations.append(observation)
+        rewards.append(reward)
+        if terminated or truncated:
+            return info, np.array(observations), np.array(rewards), terminated
+
+
+@pytest.mark.parametrize("env_id", farsa.gym.ENV_IDS)
+def test_every_experiment_passes_gymnasiums_checker(env_id):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gymnasium.make(env_id)
+        check_env(env.unwrapped, skip_render_check=True)
+    gym_warnings = [str(w.message) for w in caught if "gymnasium" in w.filename]
+    assert gym_warnings == []
+    inner = env.unwrapped
+    assert inner.observation_space.shape == (inner.experiment.team.robots * inner.experiment.network.n_in,)
+    assert inner.action_space.shape == (inner.experiment.team.robots * inner.experiment.network.n_out,)
+    info, observations, rewards, terminated = _episode(env, 3, lambda o: env.action_space.sample())
+    assert len(rewards) == inner.experiment.task.trial_steps and not terminated  # the trial's length, truncated
+    assert all(inner.observation_space.contains(o) for o in observations) and np.isfinite(rewards).all()
+
+
+@pytest.mark.parametrize("name", ["icub_reach", "icub_reach_grasp", "marxbot_aggregation"])
+def test_an_episode_driven_by_a_genome_is_farsas_trial(name):
+    """The network's own commands, through the env: the episode's rewards add up to the fitness farsa
+    gives that genome on the same trial, drawn from the same seed."""
+    env = farsa.gym.FarsaEnv(name)
+    reference = farsa.compile(farsa.compose([f"+experiment={name}", *FULL_LENGTH.get(name, [])]))
+    genome = np.random.default_rng(11).uniform(-2, 2, (1, reference.num_parameters))
+    network, team = reference.network, reference.team
+    network.load_team(genome, team, 1)
+
+    def policy(observation):
+        return network.step_team(observation.reshape(team.robots, -1)).reshape(-1)
+
+    info, _, rewards, _ = _episode(env, 5, policy)
+    trials = reference.training_trials(np.random.default_rng(5))
+    _, per_trial, _ = reference.evaluate(genome, trials)
+    assert rewards.sum() == pytest.approx(per_trial[0, info["trial"]], abs=1e-9)
+    assert np.count_nonzero(rewards) > len(rewards) // 10 or name != "icub_reach"  # the reach's reward is dense
+
+
+def test_the_same_seed_gives_the_same_episode():
+    env = farsa.gym.FarsaEnv("icub_reach_grasp")
+    actions = np.random.default_rng(0).uniform(0, 1, (env.experiment.task.trial_steps, env.action_space.shape[0]))
+    runs = []
+    for _ in range(2):
+        step = iter(actions)
+        runs.append(_episode(env, 9, lambda o: next(step)))
+    assert runs[0][0] == runs[1][0]
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+    np.testing.assert_array_equal(runs[0][2], runs[1][2])
+    other = _episode(env, 9, lambda o: actions[0], options={"trial": (runs[0][0]["trial"] + 1) % 4})
+    assert other[0]["trial"] != runs[0][0]["trial"]
+
+
+def test_a_vector_env_steps_a_thousand_simulations_in_one_batch():
+    envs = gymnasium.make_vec("farsa/icub_reach-v0", num_envs=1000)
+    inner = envs.unwrapped if hasattr(envs, "unwrapped") else envs
+    observations, info = envs.reset(seed=4)
+    assert observations.shape == (1000, 3) and len(np.unique(info["trial"])) > 300
+    steps = inner.experiment.task.trial_steps
+    actions = np.random.default_rng(1).uniform(0, 1, (steps, 1000, 6))
+    total = np.zeros(1000)
+    for k in range(steps):
+        observations, rewards, terminated, truncated, _ = envs.step(actions[k])
+        total += rewards
+        assert not terminated.any() and truncated.all() == (k == steps - 1)
+    # next-step autoreset: a fresh batch of trials, nothing scored
+    observations, rewards, terminated, truncated, info = envs.step(actions[0])
+    assert (rewards == 0).all() and not (terminated | truncated).any() and "trial" in info
+    # simulation 7 of the batch is the single env on its trial, under the same commands
+    single = farsa.gym.FarsaEnv("icub_reach")
+    step = iter(actions[:, 7])
+    _, _, rewards_alone, _ = _episode(single, 4, lambda o: next(step), options={"trial": int(inner_trials(envs, 4)[7])})
+    assert rewards_alone.sum() == pytest.approx(total[7], abs=1e-12)
+
+
+def inner_trials(envs, seed):
+    """The trial numbers a reset with this seed draws (the same draw again)."""
+    _, info = envs.reset(seed=seed)
+    return info["trial"]
+
+
+def test_post_evaluation_runs_every_target_in_turn():
+    envs = farsa.gym.FarsaVectorEnv("icub_reach", num_envs=2304, trials="post_evaluation")
+    _, info = envs.reset(seed=0)
+    np.testing.assert_array_equal(info["trial"], np.arange(2304))
+
+
+@pytest.mark.parametrize("kwargs, culprit", [
+    ({"experiment": "icub_reech"}, "icub_reech"),
+    ({"experiment": "icub_reach", "trials": "test"}, "trials='test'"),
+    ({"experiment": "icub_reach", "task__duration": 2.0}, "duration"),
+    ({"experiment": "icub_reach", "render_mode": "human"}, "render_mode"),
+])
+def test_bad_arguments_get_one_line_naming_them(kwargs, culprit):
+    with pytest.raises(FarsaError) as err:
+        farsa.gym.FarsaEnv(**kwargs)
+    assert culprit in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_trial_outside_the_set_is_refused():
+    env = farsa.gym.FarsaEnv("khepera_phototaxis")
+    with pytest.raises(FarsaError, match="options trial=99"):
+        env.reset(seed=0, options={"trial": 99})
