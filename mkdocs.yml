@@ -47,6 +47,7 @@ nav:
   - Guides:
       - Analysis and the workbench: guides/analysis.md
       - Scaling out: guides/scaling-out.md
+      - Gymnasium and RL: guides/gymnasium.md
   - Studies:
       - Studies: studies/index.md
       - "The paper: Massera et al. 2014": studies/massera2014.md

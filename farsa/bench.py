@@ -247,6 +247,44 @@ def ray_overhead(quick: bool) -> list[dict]:
     return rows
 
 
+def gym_overhead(quick: bool) -> list[dict]:
+    """farsa.gym's vector env against farsa's own step loop on the same batch, trials and commands:
+    what an RL library pays for stepping farsa one call at a time (its score every step included)."""
+    import importlib.util
+
+    if importlib.util.find_spec("gymnasium") is None:
+        return []
+    from .gym import FarsaVectorEnv
+
+    rows = []
+    # the env runs every trial to its end, and so does the loop here
+    cases = (("icub_reach", 1000, {"task__settle__steps": 0}, {"task__duration_s": 4.0}),
+             ("icub_reach_grasp", 40, {"task__end_lost_trials": "false"}, {"task__trial_steps": 100}))
+    for experiment_name, num_envs, full_length, shorter in cases:
+        settings = full_length | (shorter if quick else {})
+        envs = FarsaVectorEnv(experiment_name, num_envs=num_envs, **settings)
+        experiment, steps = envs.experiment, envs.experiment.task.trial_steps
+        commands = np.random.default_rng(0).uniform(0, 1, (num_envs, envs.single_action_space.shape[0]))
+
+        def episode():
+            envs.reset(seed=1)
+            for _ in range(steps):
+                envs.step(commands)
+
+        def loop():  # the env's trials, through farsa's step loop
+            experiment.evaluate(None, envs.episodes.trials, controller=lambda step, sensed, sim: commands,
+                                simulation=envs.episodes.sim)
+
+        envs.reset(seed=1)
+        episode(), loop()  # warm up
+        best = _measure_side_by_side({"env": episode, "loop": loop}, 2 if quick else 3)
+        rate = num_envs * steps / best["env"]
+        rows.append({"case": f"{experiment_name}-gym-vector-env", "batch": num_envs, "threads": 1,
+                     "x_real_time": round(rate * experiment.control_dt, 1),
+                     "ratio_vs_step_loop": round(best["loop"] / best["env"], 3)})
+    return rows
+
+
 def warp_rate(quick: bool, device: str | None = None, trial_steps: int | None = None,
               individuals: int | None = None) -> list[dict]:
     """engine=warp against engine=dynamic (every core) on the same grasp genomes and trials, as
@@ -357,6 +395,13 @@ def main(argv=None) -> int:
     for row in ray_rows:
         print(f"  {row['case']:<38} {row['x_real_time']:>10,.0f}x real time, {row['ratio_vs_local']:.2f}x the local rate")
     rows += ray_rows
+    gym_rows = gym_overhead(args.quick)
+    if gym_rows:
+        print("\nfarsa.gym's vector env, one call a step, against farsa's step loop on the same batch and commands:")
+    for row in gym_rows:
+        print(f"  {row['case']:<38} batch {row['batch']}: {row['x_real_time']:>10,.0f}x real time, "
+              f"{row['ratio_vs_step_loop']:.2f}x the step loop's rate")
+    rows += gym_rows
     warp_rows = warp_rate(args.quick)
     print("\nengine=warp on the first CUDA GPU, against engine=dynamic on every core (the same genomes and trials):")
     for row in warp_rows:

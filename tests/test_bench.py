@@ -16,7 +16,8 @@ def test_bench_quick_writes_json_rows(tmp_path):
     assert result.returncode == 0, result.stderr[-2000:]
     rows = json.loads(out.read_text())
     cases = {row["case"] for row in rows}
-    assert {"reach-kinematic", "reach-dynamic", "reach_grasp-dynamic", "reach_grasp-dynamic+early-end"} <= cases
+    assert {"reach-kinematic", "reach-dynamic", "reach_grasp-dynamic", "reach_grasp-dynamic+early-end",
+            "icub_reach-gym-vector-env", "icub_reach_grasp-gym-vector-env"} <= cases
     assert {row["threads"] for row in rows} >= {1}
     for row in rows:
         if row["case"] == "reach_grasp-contact":
@@ -26,6 +27,9 @@ def test_bench_quick_writes_json_rows(tmp_path):
             assert row["held_replayed"] == 40, row
             # contacts are a real share of a grasp step (2.2x without them measured), but far from all of it
             assert 1.2 < row["ratio_no_contacts"] < 10 and row["ratio_no_constraints"] > 1.2, row
+            continue
+        if row["case"].endswith("-gym-vector-env"):  # one call a step costs about what farsa's step loop does
+            assert row["ratio_vs_step_loop"] > 0.5, row  # 0.85-1.0 measured
             continue
         if row["case"].endswith("+ray-2-workers"):  # where the cluster extra is installed
             assert row["x_real_time"] > 0 and row["ratio_vs_local"] > 0.2, row  # 0.7-0.8 measured, 0.3 under load
