@@ -10,14 +10,13 @@
 - Reward: the step's change in the task's trial score (Task.score of the trial so far), so an
   episode's rewards add up to the trial's fitness exactly.
 - An episode is one trial, drawn as evolution draws its trials (Task.training_trials at the task's
-  first curriculum level), or one of the post-evaluation set (trials="post_evaluation"). It runs the
-  trial's full length and ends truncated; an unstable simulation ends terminated, scoring the
-  task's worst. A trial that farsa would end early (the reach's settling, the grasp's lost ball)
-  runs on: the episode is farsa's trial with that switched off (task.settle.steps=0,
-  task.end_lost_trials=false).
-- The vector form steps its simulations in lockstep; they end together and reset together on the
-  next step (Gymnasium's next-step autoreset). One that turns unstable ends them all: the others
-  are truncated.
+  first curriculum level), or one of the post-evaluation set (trials="post_evaluation"). It ends
+  where farsa's trial does: terminated at the task's early end (the reach's settling, the grasp's
+  lost ball) or on turning unstable (scoring the task's worst), truncated at the trial's length.
+- The vector form steps its simulations in lockstep. One that ends early idles, frozen, with
+  reward 0, as farsa's batch leaves it, and reports terminated when the batch ends: at the trial's
+  length, or once every simulation has ended. They then reset together on the next step
+  (Gymnasium's next-step autoreset).
 """
 
 from __future__ import annotations
@@ -52,6 +51,7 @@ class _Episodes:
         self.observation_space = gymnasium.spaces.Box(bounds[:, 0], bounds[:, 1], dtype=np.float64)
         self.action_space = gymnasium.spaces.Box(0.0, 1.0, (self.team.robots * network.n_out,), np.float64)
         self.trials, self.step_index, self.scored = None, 0, np.zeros(n)
+        self.running, self.ended = None, np.zeros(n, dtype=bool)
 
     def draw(self, rng: np.random.Generator, trial: int | None) -> np.ndarray:
         """Each simulation's trial number in its set: `trial` for all, else drawn (training) or in turn."""
@@ -71,6 +71,7 @@ class _Episodes:
         self.trials = {key: np.asarray(values)[numbers] for key, values in drawn.items()}
         self.rollout.begin(self.sim, self.trials, 1)
         self.step_index, self.scored = 0, np.zeros(self.n)
+        self.running, self.ended = None, np.zeros(self.n, dtype=bool)  # running: None, all
         return numbers
 
     def observe(self) -> np.ndarray:
@@ -78,16 +79,24 @@ class _Episodes:
         return self.inputs.reshape(self.n, -1).copy()
 
     def step(self, actions: np.ndarray):
-        """(n, robots * n_out) commands -> observations, rewards, terminated, truncated."""
+        """(n, robots * n_out) commands -> observations, rewards, and which simulations have ended
+        (the task's early end, or unstable)."""
         commands = np.clip(np.asarray(actions, dtype=float).reshape(self.n * self.team.robots, self.n_out), 0.0, 1.0)
-        self.rollout.act(self.sim, commands, self.step_index)
+        self.rollout.act(self.sim, commands, self.step_index, self.running)
+        running = self.task.still_running(self.sim, self.step_index)
         self.step_index += 1
+        if running is not None:
+            self.running = running
+            self.ended[:] = True
+            self.ended[running] = False
+        self.ended |= self.sim.failed
         score, _ = self.rollout.score(self.sim, self.trials, self.curriculum)
         rewards, self.scored = score - self.scored, score
-        terminated = self.sim.failed.copy()
-        truncated = np.full(self.n, self.step_index >= self.task.trial_steps) & ~terminated
-        return self.observe(), rewards, terminated, truncated
+        return self.observe(), rewards, self.ended.copy()
 
+    @property
+    def at_length(self) -> bool:
+        return self.step_index >= self.task.trial_steps
 
 class FarsaEnv(gymnasium.Env):
     """One simulation of a farsa experiment, one trial an episode (see the module's docstring).
@@ -117,8 +126,8 @@ class FarsaEnv(gymnasium.Env):
         return self.episodes.observe()[0], {"trial": int(trial[0])}
 
     def step(self, action):
-        observations, rewards, terminated, truncated = self.episodes.step(np.asarray(action)[None])
-        return observations[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), {}
+        observations, rewards, ended = self.episodes.step(np.asarray(action)[None])
+        return observations[0], float(rewards[0]), bool(ended[0]), bool(self.episodes.at_length and not ended[0]), {}
 
 
 class FarsaVectorEnv(VectorEnv):
@@ -157,11 +166,12 @@ class FarsaVectorEnv(VectorEnv):
             observations, infos = self.reset()
             none = np.zeros(self.num_envs, dtype=bool)
             return observations, np.zeros(self.num_envs), none, none.copy(), infos
-        observations, rewards, terminated, truncated = self.episodes.step(actions)
-        if terminated.any() and not truncated.any():  # an unstable one ends the batch: the rest are cut off
-            truncated = ~terminated
-        self._ended = bool((terminated | truncated).all())
-        return observations, rewards, terminated, truncated, {}
+        observations, rewards, ended = self.episodes.step(actions)
+        self._ended = self.episodes.at_length or bool(ended.all())
+        if not self._ended:  # an ended simulation idles (frozen, reward 0) until the batch ends
+            none = np.zeros(self.num_envs, dtype=bool)
+            return observations, rewards, none, none.copy(), {}
+        return observations, rewards, ended, ~ended, {}
 
 
 def register() -> list[str]:

@@ -13,9 +13,6 @@ import farsa
 import farsa.gym
 from farsa.errors import FarsaError
 
-# the overrides under which farsa's own trial runs its full length, as an episode does
-FULL_LENGTH = {"icub_reach": ["task.settle.steps=0"], "icub_reach_grasp": ["task.end_lost_trials=false"]}
-
 
 def _episode(env, seed, policy, options=None):
     observation, info = env.reset(seed=seed, options=options)
@@ -40,7 +37,7 @@ def test_every_experiment_passes_gymnasiums_checker(env_id):
     assert inner.observation_space.shape == (inner.experiment.team.robots * inner.experiment.network.n_in,)
     assert inner.action_space.shape == (inner.experiment.team.robots * inner.experiment.network.n_out,)
     info, observations, rewards, terminated = _episode(env, 3, lambda o: env.action_space.sample())
-    assert len(rewards) == inner.experiment.task.trial_steps and not terminated  # the trial's length, truncated
+    assert terminated or len(rewards) == inner.experiment.task.trial_steps  # the trial's length, truncated
     assert all(inner.observation_space.contains(o) for o in observations) and np.isfinite(rewards).all()
 
 
@@ -49,7 +46,7 @@ def test_an_episode_driven_by_a_genome_is_farsas_trial(name):
     """The network's own commands, through the env: the episode's rewards add up to the fitness farsa
     gives that genome on the same trial, drawn from the same seed."""
     env = farsa.gym.FarsaEnv(name)
-    reference = farsa.compile(farsa.compose([f"+experiment={name}", *FULL_LENGTH.get(name, [])]))
+    reference = farsa.compile(farsa.compose([f"+experiment={name}"]))
     genome = np.random.default_rng(11).uniform(-2, 2, (1, reference.num_parameters))
     network, team = reference.network, reference.team
     network.load_team(genome, team, 1)
@@ -62,6 +59,28 @@ def test_an_episode_driven_by_a_genome_is_farsas_trial(name):
     _, per_trial, _ = reference.evaluate(genome, trials)
     assert rewards.sum() == pytest.approx(per_trial[0, info["trial"]], abs=1e-9)
     assert np.count_nonzero(rewards) > len(rewards) // 10 or name != "icub_reach"  # the reach's reward is dense
+
+
+def test_an_early_end_is_terminated_alone_and_idles_in_the_batch():
+    """The reach's arm held still settles: the single env ends there, terminated, with farsa's
+    fitness for the trial; in a batch it idles, reward 0, and is terminated when the batch ends."""
+    still = np.full(6, 0.5)  # joint velocities: 0.5 commands none
+    env = farsa.gym.FarsaEnv("icub_reach")
+    info, _, rewards, terminated = _episode(env, 2, lambda o: still)
+    reference = farsa.compile(farsa.compose(["+experiment=icub_reach"]))
+    _, per_trial, _ = reference.evaluate(None, reference.training_trials(np.random.default_rng(2)),
+                                         controller=lambda step, sensed, sim: np.tile(still, (len(sensed), 1)))
+    assert terminated and len(rewards) < 20 and rewards.sum() == pytest.approx(per_trial[0, info["trial"]], abs=1e-12)
+    envs = farsa.gym.FarsaVectorEnv("icub_reach", num_envs=4, task__duration_s=2.0)
+    envs.reset(seed=2)
+    moving = np.random.default_rng(3).uniform(0, 1, (50, 4, 6))
+    moving[:, :2] = 0.5  # simulations 0 and 1 held still
+    for k in range(50):
+        _, rewards, terminated, truncated, _ = envs.step(moving[k])
+        if k > 20:
+            assert (rewards[:2] == 0).all()
+    np.testing.assert_array_equal(terminated, [True, True, False, False])
+    np.testing.assert_array_equal(truncated, [False, False, True, True])
 
 
 def test_the_same_seed_gives_the_same_episode():
