@@ -151,7 +151,7 @@ def main(argv=None) -> None:
     parser.add_argument("--num-envs", type=int, default=64, help="simulations in the batch (default 64)")
     parser.add_argument("--out", type=pathlib.Path, required=True, help="where result.json and policy.npz go")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. engine=dynamic")
-    args = parser.parse_args(argv)
+    args = parser.parse_intermixed_args(argv)  # the overrides may follow the options
     try:
         result = train(args.experiment, args.steps, args.seed, args.out, args.num_envs, args.overrides)
     except FarsaError as err:
