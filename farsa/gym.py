@@ -107,14 +107,16 @@ class FarsaEnv(gymnasium.Env):
     reset(options={"trial": i}) runs trial i of the set drawn from the seed.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"]}
 
     def __init__(self, experiment: str, overrides=(), trials: str = "training", render_mode=None, **settings):
-        if render_mode is not None:
-            raise FarsaError(f"render_mode={render_mode!r}: farsa's envs do not render; watch a policy with "
-                             "python -m farsa.gui or a run's replay")
+        if render_mode not in (None, "rgb_array"):
+            raise FarsaError(f"render_mode={render_mode!r}: farsa's envs render rgb_array frames (or none); "
+                             "to watch a policy live, use python -m farsa.gui")
         self.episodes = _Episodes(experiment, 1, overrides, trials, settings)
         self.observation_space, self.action_space = self.episodes.observation_space, self.episodes.action_space
+        self.render_mode, self._view = render_mode, None
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.experiment.control_dt}
 
     @property
     def experiment(self) -> Experiment:
@@ -124,6 +126,34 @@ class FarsaEnv(gymnasium.Env):
         super().reset(seed=seed)
         trial = self.episodes.draw(self.np_random, (options or {}).get("trial"))
         return self.episodes.observe()[0], {"trial": int(trial[0])}
+
+    def render(self):
+        """The simulation now, as a (480, 640, 3) uint8 frame, the camera as a replay video's."""
+        if self.render_mode is None:
+            return None
+        import mujoco
+
+        from .analysis import video
+
+        if self._view is None:  # the world made readable (a sky, a floor, shadows), as replay videos show it
+            model = video.readable(self.experiment.xml)
+            self._view = (model, mujoco.MjData(model), video.renderer(model, 640, 480), None)
+        model, data, renderer, camera = self._view
+        sim = self.episodes.sim
+        data.qpos[:] = sim.qpos[0]
+        if model.nmocap:
+            data.mocap_pos[:] = sim.mocap_pos[0]
+        mujoco.mj_forward(model, data)
+        if camera is None:
+            camera = video.camera_on(model, data.xpos)
+            self._view = (model, data, renderer, camera)
+        renderer.update_scene(data, camera, video.scene_options())
+        return renderer.render()
+
+    def close(self):
+        if self._view is not None:
+            self._view[2].close()
+            self._view = None
 
     def step(self, action):
         observations, rewards, ended = self.episodes.step(np.asarray(action)[None])

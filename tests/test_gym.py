@@ -147,3 +147,16 @@ def test_a_trial_outside_the_set_is_refused():
     env = farsa.gym.FarsaEnv("khepera_phototaxis")
     with pytest.raises(FarsaError, match="options trial=99"):
         env.reset(seed=0, options={"trial": 99})
+
+
+def test_rgb_array_frames_show_the_simulation_moving():
+    env = gymnasium.make("farsa/icub_reach_grasp-v0", render_mode="rgb_array")
+    check_env(env.unwrapped)  # its render check too
+    env.reset(seed=0)
+    first = env.render()
+    for _ in range(40):
+        env.step(np.ones(env.action_space.shape))  # every motor to its end: the arm moves
+    later = env.render()
+    env.close()
+    assert first.shape == (480, 640, 3) and first.dtype == np.uint8 and first.std() > 10
+    assert np.abs(first.astype(int) - later).mean() > 1  # the arm moved in the picture

@@ -91,19 +91,30 @@ def readable(xml: str) -> mujoco.MjModel:
     return readable_model
 
 
+def camera_on(model: mujoco.MjModel, xpos: np.ndarray, azimuth: float = 30.0, elevation: float = -20.0,
+              distance: float | None = None) -> mujoco.MjvCamera:
+    """A camera on the robot and its props (bodies at `xpos`, not the mocap set), far enough to see them whole."""
+    camera = mujoco.MjvCamera()
+    moving = [b for b in range(1, model.nbody) if model.body_mocapid[b] < 0]
+    points = xpos[moving or list(range(1, model.nbody))]
+    camera.lookat[:] = points.mean(axis=0)
+    camera.distance = distance or max(1.0, 3.0 * float(np.ptp(points, axis=0).max()))
+    camera.azimuth, camera.elevation = azimuth, elevation
+    return camera
+
+
+def scene_options() -> mujoco.MjvOption:
+    options = mujoco.MjvOption()
+    options.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # IR rays would hide small robots
+    return options
+
+
 def frames(model, path, width, height, azimuth, elevation, distance, caption):
     """Yield the trial's frames as (height, width, 3) uint8 arrays."""
     render = renderer(model, width, height)
     data = mujoco.MjData(model)
-    camera = mujoco.MjvCamera()
-    moving = [b for b in range(1, model.nbody) if model.body_mocapid[b] < 0]  # the robot and its props, not the set
-    first = next(body_frames(model, path))[1]
-    points = first[moving or list(range(1, model.nbody))]
-    camera.lookat[:] = points.mean(axis=0)
-    camera.distance = distance or max(1.0, 3.0 * float(np.ptp(points, axis=0).max()))
-    camera.azimuth, camera.elevation = azimuth, elevation
-    options = mujoco.MjvOption()
-    options.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False  # IR rays would hide small robots
+    camera = camera_on(model, next(body_frames(model, path))[1], azimuth, elevation, distance)
+    options = scene_options()
     try:
         for k in range(len(path.time)):
             data.qpos[:] = path.qpos[k]
