@@ -16,13 +16,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import pathlib
 import time
 
-import numpy as np
+# torch and numba's OpenMP pools spun against each other here: two PPO runs on 2 cores ran at
+# 1 500 steps/s each, not the 22 000 each they run at with their idle threads asleep (December 2026)
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
-from ..errors import FarsaError
-from ..progress import duration
+import numpy as np  # noqa: E402
+
+from ..errors import FarsaError  # noqa: E402
+from ..progress import duration  # noqa: E402
 
 
 def _imports():
@@ -91,7 +97,10 @@ def batch_for_sb3(envs, VecEnv):
     return FarsaBatch()
 
 
-def train(experiment: str, steps: int, seed: int, out: pathlib.Path, num_envs: int, overrides: list[str]) -> dict:
+def train(experiment: str, steps: int, seed: int, out: pathlib.Path, num_envs: int, overrides: list[str],
+          policy_layers: tuple[int, ...] = (64, 64)) -> dict:
+    """PPO for `steps` simulation steps, its policy an MLP of `policy_layers` (tanh; the value
+    function keeps SB3's 64, 64), then farsa's post-evaluation of it: result.json's contents."""
     torch, PPO, BaseCallback, VecEnv, VecNormalize = _imports()
     from ..gym import FarsaVectorEnv
 
@@ -101,7 +110,7 @@ def train(experiment: str, steps: int, seed: int, out: pathlib.Path, num_envs: i
     batch = VecNormalize(batch_for_sb3(envs, VecEnv), norm_obs=False, norm_reward=True)
     batch.seed(seed)
     model = PPO("MlpPolicy", batch, n_steps=trial_steps, batch_size=_batch_size(trial_steps * num_envs), seed=seed,
-                device="cpu", verbose=0)
+                device="cpu", verbose=0, policy_kwargs={"net_arch": {"pi": list(policy_layers), "vf": [64, 64]}})
     started = time.perf_counter()
 
     class Progress(BaseCallback):
@@ -120,6 +129,9 @@ def train(experiment: str, steps: int, seed: int, out: pathlib.Path, num_envs: i
     np.savez(out / "policy.npz", **{k: v.detach().cpu().numpy() for k, v in model.policy.state_dict().items()})
     result = {"experiment": experiment, "overrides": overrides, "algorithm": "ppo (stable-baselines3, defaults but n_steps "
               f"{trial_steps} and batch {model.batch_size}, rewards normalised)", "seed": seed, "num_envs": num_envs,
+              "policy_layers": list(policy_layers),
+              "policy_parameters": int(sum(p.numel() for p in model.policy.mlp_extractor.policy_net.parameters())
+                                       + sum(p.numel() for p in model.policy.action_net.parameters())),
               "simulation_steps": int(model.num_timesteps), "wall_s": round(wall, 1),
               "post_evaluation": {k: v for k, v in report.items() if not isinstance(v, list)}}
     (out / "result.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -150,10 +162,16 @@ def main(argv=None) -> None:
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--num-envs", type=int, default=64, help="simulations in the batch (default 64)")
     parser.add_argument("--out", type=pathlib.Path, required=True, help="where result.json and policy.npz go")
+    parser.add_argument("--policy-layers", default="64,64",
+                        help="the policy's hidden layers (default SB3's 64,64; 4: the reach network's size, 46 weights)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. engine=dynamic")
     args = parser.parse_intermixed_args(argv)  # the overrides may follow the options
     try:
-        result = train(args.experiment, args.steps, args.seed, args.out, args.num_envs, args.overrides)
+        layers = tuple(int(size) for size in args.policy_layers.split(","))
+    except ValueError:
+        raise SystemExit(f"error: --policy-layers {args.policy_layers}: give layer sizes, e.g. 64,64 or 4") from None
+    try:
+        result = train(args.experiment, args.steps, args.seed, args.out, args.num_envs, args.overrides, layers)
     except FarsaError as err:
         raise SystemExit(f"error: {err}") from None
     print(json.dumps(result["post_evaluation"]))
