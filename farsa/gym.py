@@ -81,6 +81,8 @@ class _Episodes:
     def step(self, actions: np.ndarray):
         """(n, robots * n_out) commands -> observations, rewards, and which simulations have ended
         (the task's early end, or unstable)."""
+        if self.trials is None:
+            raise FarsaError("step before reset: call reset() first, which draws the episode's trial")
         commands = np.clip(np.asarray(actions, dtype=float).reshape(self.n * self.team.robots, self.n_out), 0.0, 1.0)
         self.rollout.act(self.sim, commands, self.step_index, self.running)
         running = self.task.still_running(self.sim, self.step_index)
@@ -97,6 +99,7 @@ class _Episodes:
     @property
     def at_length(self) -> bool:
         return self.step_index >= self.task.trial_steps
+
 
 class FarsaEnv(gymnasium.Env):
     """One simulation of a farsa experiment, one trial an episode (see the module's docstring).

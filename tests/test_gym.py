@@ -145,6 +145,8 @@ def test_bad_arguments_get_one_line_naming_them(kwargs, culprit):
 
 def test_a_trial_outside_the_set_is_refused():
     env = farsa.gym.FarsaEnv("khepera_phototaxis")
+    with pytest.raises(FarsaError, match="step before reset"):
+        env.step(env.action_space.sample())
     with pytest.raises(FarsaError, match="options trial=99"):
         env.reset(seed=0, options={"trial": 99})
 
