@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import warnings
 
 import gymnasium
@@ -151,14 +153,25 @@ def test_a_trial_outside_the_set_is_refused():
         env.reset(seed=0, options={"trial": 99})
 
 
+RENDER_CHECK = """
+import numpy as np, gymnasium, farsa.gym
+from gymnasium.utils.env_checker import check_env
+env = gymnasium.make("farsa/icub_reach_grasp-v0", render_mode="rgb_array")
+check_env(env.unwrapped)  # its render check too
+env.reset(seed=0)
+first = env.render()
+for _ in range(40):
+    env.step(np.ones(env.action_space.shape))  # every motor to its end: the arm moves
+later = env.render()
+env.close()
+assert first.shape == (480, 640, 3) and first.dtype == np.uint8 and first.std() > 10
+print("moved", np.abs(first.astype(int) - later).mean())
+"""
+
+
 def test_rgb_array_frames_show_the_simulation_moving():
-    env = gymnasium.make("farsa/icub_reach_grasp-v0", render_mode="rgb_array")
-    check_env(env.unwrapped)  # its render check too
-    env.reset(seed=0)
-    first = env.render()
-    for _ in range(40):
-        env.step(np.ones(env.action_space.shape))  # every motor to its end: the arm moves
-    later = env.render()
-    env.close()
-    assert first.shape == (480, 640, 3) and first.dtype == np.uint8 and first.std() > 10
-    assert np.abs(first.astype(int) - later).mean() > 1  # the arm moved in the picture
+    # a process of its own: MuJoCo picks its GL backend once, when first imported, and this one
+    # may have imported it before farsa chose EGL for the missing display
+    done = subprocess.run([sys.executable, "-c", RENDER_CHECK], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert float(done.stdout.split()[-1]) > 1  # the arm moved in the picture
