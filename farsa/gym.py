@@ -50,8 +50,7 @@ class _Episodes:
         bounds = np.array([sensor.bounds for sensor in self.experiment.sensors for _ in range(sensor.size)] * self.team.robots)
         self.observation_space = gymnasium.spaces.Box(bounds[:, 0], bounds[:, 1], dtype=np.float64)
         self.action_space = gymnasium.spaces.Box(0.0, 1.0, (self.team.robots * network.n_out,), np.float64)
-        self.trials, self.step_index, self.scored = None, 0, np.zeros(n)
-        self.running, self.ended = None, np.zeros(n, dtype=bool)
+        self.trials = None  # draw sets it, with the episode's step count, scores and ends
 
     def draw(self, rng: np.random.Generator, trial: int | None) -> np.ndarray:
         """Each simulation's trial number in its set: `trial` for all, else drawn (training) or in turn."""
