@@ -18,8 +18,10 @@ QUICK = ["task.trials=12", "task.duration_s=4", "algorithm.generations=2"]
 def _launcher(name: str, plugin: str):
     """hydra/launcher=name, a plugin of the cluster extra: a slow case, skipped without it."""
     missing = importlib.util.find_spec(f"hydra_plugins.{plugin}") is None
-    return pytest.param([f"hydra/launcher={name}"], id=name, marks=[
-        pytest.mark.slow, pytest.mark.skipif(missing, reason='needs pip install -e ".[cluster]"')])
+    marks = [pytest.mark.slow, pytest.mark.skipif(missing, reason='needs pip install -e ".[cluster]"')]
+    if name == "ray":  # a local Ray: on the worker that runs the Ray tests (tests/test_ray.py)
+        marks.append(pytest.mark.xdist_group("ray"))
+    return pytest.param([f"hydra/launcher={name}"], id=name, marks=marks)
 
 
 # sweeps through submitit's local launcher (the one Slurm's shares) and Hydra's Ray launcher (a local Ray)

@@ -9,6 +9,7 @@ import pytest
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("ray")  # its Ray rows start a cluster: not while the cluster tutorial stops every Ray
 def test_bench_quick_writes_json_rows(tmp_path):
     out = tmp_path / "bench.json"
     result = subprocess.run([sys.executable, "-m", "farsa.bench", "--quick", "--out", str(out)],

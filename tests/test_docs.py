@@ -68,8 +68,11 @@ TUTORIALS = sorted((DOCS / "tutorials").glob("*.md"))
 
 
 def _param(page: pathlib.Path):
-    slow = "<!-- test: slow -->" in page.read_text()
-    return pytest.param(page, id=page.stem, marks=[pytest.mark.slow] if slow else [])
+    text = page.read_text()
+    marks = [pytest.mark.slow] if "<!-- test: slow -->" in text else []
+    if "$ ray start" in text:  # its `ray stop` ends every Ray on the machine: never beside test_ray's cluster
+        marks.append(pytest.mark.xdist_group("ray"))
+    return pytest.param(page, id=page.stem, marks=marks)
 
 
 def test_every_tutorial_has_something_to_run():

@@ -141,8 +141,9 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.wait_for_selector("text=fitness so far", timeout=60000)
             shots = []
             for _ in range(2):  # the arm moves between two screenshots of the 3D view: a live robot is drawn
-                for _ in range(20):
-                    page.get_by_role("button", name="step", exact=True).click()
+                step = page.get_by_role("button", name="step", exact=True)
+                for _ in range(20):  # the button's own click event: a pointer click waits on the page's frames, seconds in software WebGL
+                    step.dispatch_event("click")
                 time.sleep(1.5)
                 shots.append(_pixels(page))
             assert np.mean(np.any(shots[0] != shots[1], axis=-1)) > 0.001
