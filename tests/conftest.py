@@ -15,12 +15,17 @@ QUICK = ["task.trials=12", "task.duration_s=4", "algorithm.generations=2"]
 
 
 
+# the tests that start or stop a Ray cluster, run in turn on one worker: the cluster tutorial's
+# `ray stop` ends every Ray on the machine
+ONE_RAY = pytest.mark.xdist_group("ray")
+
+
 def _launcher(name: str, plugin: str):
     """hydra/launcher=name, a plugin of the cluster extra: a slow case, skipped without it."""
     missing = importlib.util.find_spec(f"hydra_plugins.{plugin}") is None
     marks = [pytest.mark.slow, pytest.mark.skipif(missing, reason='needs pip install -e ".[cluster]"')]
-    if name == "ray":  # a local Ray: on the worker that runs the Ray tests (tests/test_ray.py)
-        marks.append(pytest.mark.xdist_group("ray"))
+    if name == "ray":  # a local Ray
+        marks.append(ONE_RAY)
     return pytest.param([f"hydra/launcher={name}"], id=name, marks=marks)
 
 

@@ -6,10 +6,11 @@ import subprocess
 import sys
 
 import pytest
+from conftest import ONE_RAY
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("ray")  # its Ray rows start a cluster: not while the cluster tutorial stops every Ray
+@ONE_RAY  # its Ray rows start a cluster
 def test_bench_quick_writes_json_rows(tmp_path):
     out = tmp_path / "bench.json"
     result = subprocess.run([sys.executable, "-m", "farsa.bench", "--quick", "--out", str(out)],

@@ -21,7 +21,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT, copy_checkout
+from conftest import ONE_RAY, ROOT, copy_checkout
 
 DOCS = ROOT / "docs"
 BLOCK = re.compile(r"(?:<!-- test: stops after (\d+) s -->\s*\n)?```(\w+)[^\n]*\n(.*?)```", re.S)
@@ -70,8 +70,8 @@ TUTORIALS = sorted((DOCS / "tutorials").glob("*.md"))
 def _param(page: pathlib.Path):
     text = page.read_text()
     marks = [pytest.mark.slow] if "<!-- test: slow -->" in text else []
-    if "$ ray start" in text:  # its `ray stop` ends every Ray on the machine: never beside test_ray's cluster
-        marks.append(pytest.mark.xdist_group("ray"))
+    if "$ ray start" in text:
+        marks.append(ONE_RAY)
     return pytest.param(page, id=page.stem, marks=marks)
 
 

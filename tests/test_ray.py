@@ -11,13 +11,14 @@ import pytest
 
 import farsa
 from farsa.runs import checkpoint
+from conftest import ONE_RAY
 from farsa.errors import FarsaError
 
 # Ray's single-machine mode: every Ray server of these tests listens on 127.0.0.1 only (read at import)
 os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
 os.environ["PATH"] = str(pathlib.Path(sys.executable).parent) + os.pathsep + os.environ["PATH"]  # Ray's `ray stop`
 
-pytestmark = pytest.mark.xdist_group("ray")  # one worker runs every test that starts or stops a Ray cluster
+pytestmark = ONE_RAY
 needs_ray = pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason='needs pip install -e ".[cluster]"')
 REACH = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=2", "algorithm.generations=3"]
 GRASP = ["+robot=icub", "+task=reach_grasp", "task.trial_steps=40", "task.post_evaluation_trials=4",
