@@ -1,6 +1,7 @@
 """The workbench (`python -m farsa.gui`): its live trial against the rollout, its errors, and the
 page in a real browser (Debian's chromium driven by playwright)."""
 
+import os
 import pathlib
 import re
 import shutil
@@ -18,6 +19,9 @@ from farsa.runs.rerun import rebuild
 from farsa.runread import RunRecord
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+# the browser's window: chromium draws WebGL in software, so pixels cost time (1000 x 640 halves
+# the two browser tests' 6.5 min at 1400 x 900); the docs' screenshots keep their size
+VIEWPORT = {"width": 1400, "height": 900} if os.environ.get("FARSA_SCREENSHOTS") else {"width": 1000, "height": 640}
 RUN = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=3", "algorithm.generations=3", "engine.threads=1",
        "seed=4"]
 
@@ -104,7 +108,24 @@ def _choose(page, label: str, option: str) -> None:
     choice.click()
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+def _page(playwright):
+    """A page in Debian's chromium, drawing WebGL in software (SwiftShader): no GPU needed."""
+    browser = playwright.chromium.launch(executable_path=CHROMIUM, args=[
+        "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
+    return browser.new_page(viewport=VIEWPORT)
+
+
+def _labelled(page, names) -> dict:
+    """How many of the page's controls each of `names` labels, found in one query (a query per
+    name is a round trip each: seconds for a network's every neuron)."""
+    pattern = re.compile("^(" + "|".join(re.escape(n) for n in names) + ")$")
+    found = page.get_by_label(pattern).evaluate_all("""els => els.map(e => e.getAttribute('aria-label')
+        || [...(e.labels || [])].map(l => l.innerText.trim()).join(' ')
+        || (e.getAttribute('aria-labelledby') || '').split(' ').map(id => (document.getElementById(id) || {}).innerText || '').join(' ').trim())""")
+    return {name: found.count(name) for name in names}
+
+
 def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
     """Press `key` (nothing focused) until the page shows one of `shown`, which it returns: a key
     lost while a loaded page redraws is pressed again."""
@@ -123,6 +144,7 @@ def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
                 raise
 
 
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
 def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_as_the_cli_does(reach_run, tmp_path):
     from playwright.sync_api import sync_playwright
 
@@ -133,10 +155,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
         while "farsa workbench:" not in (line := server.stdout.readline()):
             assert time.monotonic() < deadline and server.poll() is None, server.stderr.read()[-2000:]
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
-                "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
-            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page = _page(p)
             page.goto(line.split("farsa workbench:")[1].strip())
             page.wait_for_selector("text=fitness so far", timeout=60000)
             shots = []
@@ -168,8 +187,8 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             # one name per neuron: the network view's labels are the mixer's (and the monitor's)
             drawn = page.locator("svg text").all_text_contents()
             assert "sensor.0 target-l_palm.x" in drawn and "motor.0 torso_yaw" in drawn, drawn
-            for name in ("sensor.0 target-l_palm.x", "hidden.3", "motor.5 l_elbow"):
-                assert page.get_by_label(name, exact=True).count() == 1, name
+            names = ("sensor.0 target-l_palm.x", "hidden.3", "motor.5 l_elbow")
+            assert _labelled(page, names) == dict.fromkeys(names, 1)
             _choose(page, "motor.0 torso_yaw", "drive")
             _slider(page, "motor.0 output", "0.25")
             time.sleep(0.5)
@@ -187,7 +206,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             shown = float(re.search(r"with lesioned: hidden\.0: reached_percent ([0-9.]+)", text).group(1))
             assert intact == pytest.approx(RunRecord(reach_run).post_evaluation["reached_percent"], abs=1e-3)
             page.screenshot(path=str(tmp_path / "workbench.png"))
-            browser.close()
+            page.context.browser.close()
     finally:
         server.terminate()
         server.wait(timeout=60)
@@ -427,8 +446,6 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
     trial 1 (area 1, where it grasps) reaches the hand's first touch of the ball, whose contacts the 3D view
     draws, and the names of the neurons are the network view's everywhere. FARSA_SCREENSHOTS=DIR keeps the
     screenshots at the first contact and at the hold test (the docs' own)."""
-    import os
-
     import viser
     from playwright.sync_api import sync_playwright
 
@@ -444,10 +461,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
         bench = Workbench(run, server)
         ball = bench.scene.model.body("ball").id  # the scene's model keeps every link as a body
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
-                "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
-            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page = _page(p)
             page.goto(f"http://127.0.0.1:{port}")
             page.wait_for_selector("text=fitness so far", timeout=60000)
             page.get_by_label("trial", exact=True).fill("1")
@@ -486,8 +500,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             drawn = set(page.locator("svg text").all_text_contents())
             names = set(network_view_names(bench))
             assert names <= drawn, names - drawn
-            for name in names:
-                assert page.get_by_label(name, exact=True).count() == 1, name
+            assert _labelled(page, names) == dict.fromkeys(names, 1)
             # on to the trial's end; the hold test: the table goes, and the page says so; a success is
             # announced only from the task's verdict (a ball on the table under a finger is no success)
             page.get_by_role("button", name="play", exact=True).click()
@@ -507,7 +520,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             bench.scene.update(held.qpos, held.mocap_pos)
             assert np.all(np.abs(_projection(client.camera, bench.scene.data.xpos[ball])) < 0.9)
             page.screenshot(path=str(keep / "grasp-hold-test.png"))
-            browser.close()
+            page.context.browser.close()
         bench.live.close()
     finally:
         server.stop()
