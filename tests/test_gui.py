@@ -19,9 +19,10 @@ from farsa.runs.rerun import rebuild
 from farsa.runread import RunRecord
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-# the browser's window: chromium draws WebGL in software, so pixels cost time (1000 x 640 halves
-# the two browser tests' 6.5 min at 1400 x 900); the docs' screenshots keep their size
-VIEWPORT = {"width": 1400, "height": 900} if os.environ.get("FARSA_SCREENSHOTS") else {"width": 1000, "height": 640}
+# the browser's window: chromium draws WebGL in software, so pixels cost time (the reach's test
+# takes half as long at 1000 x 640 as at 1400 x 900); the grasp's keeps the docs' size, which
+# its screenshots and its count of contact-marker pixels are made for
+SMALL_WINDOW, DOCS_WINDOW = {"width": 1000, "height": 640}, {"width": 1400, "height": 900}
 RUN = ["+robot=icub", "+task=reach", "task.trials=8", "task.duration_s=3", "algorithm.generations=3", "engine.threads=1",
        "seed=4"]
 
@@ -108,12 +109,12 @@ def _choose(page, label: str, option: str) -> None:
     choice.click()
 
 
-def _page(playwright):
+def _page(playwright, window: dict):
     """A page in Debian's chromium, drawing WebGL in software (SwiftShader): no GPU needed."""
     browser = playwright.chromium.launch(executable_path=CHROMIUM, args=[
         "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
         "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"])
-    return browser.new_page(viewport=VIEWPORT)
+    return browser.new_page(viewport=window)
 
 
 def _labelled(page, names) -> dict:
@@ -155,7 +156,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
         while "farsa workbench:" not in (line := server.stdout.readline()):
             assert time.monotonic() < deadline and server.poll() is None, server.stderr.read()[-2000:]
         with sync_playwright() as p:
-            page = _page(p)
+            page = _page(p, SMALL_WINDOW)
             page.goto(line.split("farsa workbench:")[1].strip())
             page.wait_for_selector("text=fitness so far", timeout=60000)
             shots = []
@@ -461,7 +462,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
         bench = Workbench(run, server)
         ball = bench.scene.model.body("ball").id  # the scene's model keeps every link as a body
         with sync_playwright() as p:
-            page = _page(p)
+            page = _page(p, DOCS_WINDOW)
             page.goto(f"http://127.0.0.1:{port}")
             page.wait_for_selector("text=fitness so far", timeout=60000)
             page.get_by_label("trial", exact=True).fill("1")
