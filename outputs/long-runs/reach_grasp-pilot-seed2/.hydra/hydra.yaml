@@ -117,13 +117,13 @@ hydra:
     task:
     - seed=2
     - engine.threads=1
-    - algorithm.generations=700
+    - algorithm.generations=800
     - resume=true
     - +experiment=icub_reach_grasp
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=700,engine.threads=1,resume=true,seed=2
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=800,engine.threads=1,resume=true,seed=2
     id: ???
     num: ???
     config_name: config

@@ -1,5 +1,5 @@
 - seed=2
 - engine.threads=1
-- algorithm.generations=700
+- algorithm.generations=800
 - resume=true
 - +experiment=icub_reach_grasp
