@@ -127,6 +127,12 @@ def _labelled(page, names) -> dict:
     return {name: found.count(name) for name in names}
 
 
+def _press(page, button: str) -> None:
+    """Click a button by firing its own click event: a pointer click waits on the page's frames,
+    seconds each in software WebGL, and past 30 s on a loaded machine (seen in CI)."""
+    page.get_by_role("button", name=button, exact=True).dispatch_event("click")
+
+
 def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
     """Press `key` (nothing focused) until the page shows one of `shown`, which it returns: a key
     lost while a loaded page redraws is pressed again."""
@@ -161,9 +167,8 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.wait_for_selector("text=fitness so far", timeout=60000)
             shots = []
             for _ in range(2):  # the arm moves between two screenshots of the 3D view: a live robot is drawn
-                step = page.get_by_role("button", name="step", exact=True)
-                for _ in range(20):  # the button's own click event: a pointer click waits on the page's frames, seconds in software WebGL
-                    step.dispatch_event("click")
+                for _ in range(20):
+                    _press(page, "step")
                 time.sleep(1.5)
                 shots.append(_pixels(page))
             assert np.mean(np.any(shots[0] != shots[1], axis=-1)) > 0.001
@@ -200,7 +205,7 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             # side: the intact figure is the run's own, the CLI's lesion of the same genome gives the other
             _choose(page, "hidden.0", "lesion")
             page.get_by_text("test.genome=result test.lesion=[hidden.0]").first.wait_for(timeout=30000)
-            page.get_by_role("button", name="post-evaluate with these lesions and clamps").click()
+            _press(page, "post-evaluate with these lesions and clamps")
             page.wait_for_function("() => document.body.innerText.includes('logged in')", timeout=300000)
             text = page.get_by_text("logged in").first.inner_text()
             intact = float(re.search(r"intact: reached_percent ([0-9.]+)", text).group(1))
@@ -466,7 +471,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             page.goto(f"http://127.0.0.1:{port}")
             page.wait_for_selector("text=fitness so far", timeout=60000)
             page.get_by_label("trial", exact=True).fill("1")
-            page.get_by_role("button", name="load", exact=True).click()
+            _press(page, "load")
             page.wait_for_function("() => document.body.innerText.includes('trial 1 of')", timeout=30000)
             time.sleep(1.0)  # the page reports its camera
             client = next(iter(server.get_clients().values()))
@@ -474,9 +479,9 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             assert np.all(np.abs(where) < 0.9), where  # the ball inside the canvas, not at its edge
             # play to the hand's first touch of the ball, as the timeline's events announce it
             _slider(page, "speed (x real time)", "5")
-            page.get_by_role("button", name="play", exact=True).click()
+            _press(page, "play")
             page.wait_for_function("() => document.body.innerText.includes('the hand touches the ball')", timeout=120000)
-            page.get_by_role("button", name="pause", exact=True).click()
+            _press(page, "pause")
             touch = next(e for e in bench.events if "touches the ball" in e)
             _slider(page, "timeline (step)", touch.split(":")[0].split()[1])  # back to that step
             page.wait_for_function("() => document.body.innerText.includes('looking back')", timeout=30000)
@@ -504,7 +509,7 @@ def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
             assert _labelled(page, names) == dict.fromkeys(names, 1)
             # on to the trial's end; the hold test: the table goes, and the page says so; a success is
             # announced only from the task's verdict (a ball on the table under a finger is no success)
-            page.get_by_role("button", name="play", exact=True).click()
+            _press(page, "play")
             bench.live.join()  # (it may have run to its end already)
             table = next(e for e in bench.events if "the task moves a prop" in e)
             verdict = bench.experiment.task.verdict_step()
