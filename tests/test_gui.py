@@ -19,6 +19,7 @@ from farsa.runs.rerun import rebuild
 from farsa.runread import RunRecord
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+NEEDS_CHROMIUM = pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
 # the browser's window: chromium draws WebGL in software, so pixels cost time (the reach's test
 # takes half as long at 1000 x 640 as at 1400 x 900); the grasp's keeps the docs' size, which
 # its screenshots and its count of contact-marker pixels are made for
@@ -151,7 +152,7 @@ def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
                 raise
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+@NEEDS_CHROMIUM
 def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_as_the_cli_does(reach_run, tmp_path):
     from playwright.sync_api import sync_playwright
 
@@ -446,7 +447,7 @@ def _projection(camera, point) -> np.ndarray:
     return np.array([offset @ right / (depth * half * camera.aspect), offset @ true_up / (depth * half)])
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (.ci/run installs it)")
+@NEEDS_CHROMIUM
 def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
     """The grasp pilot's seed 4 (outputs/long-runs) on the page: the camera frames the ball at load, playing
     trial 1 (area 1, where it grasps) reaches the hand's first touch of the ball, whose contacts the 3D view
