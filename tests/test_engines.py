@@ -1,5 +1,9 @@
 """The kinematic and dynamic engines, and early trial end."""
 
+import os
+import subprocess
+import sys
+
 import mujoco
 import numba
 import numpy as np
@@ -139,3 +143,34 @@ def test_the_fused_loops_exp_and_sincos_are_libms_within_2_ulp():
         assert np.max(np.abs(got - want) / np.maximum(np.spacing(np.abs(want)), 2.3e-16)) <= 2
     e, s, c = _lane_math_over(np.array([np.nan, -800.0, 800.0]))
     assert np.isnan(e[0]) and 0 < e[1] < 1e-307 and 1e307 < e[2] < np.inf  # NaN stays NaN; saturates, never inf
+
+
+LOOP_USE = """
+import sys
+import numpy as np
+import farsa
+from farsa.components.engines import kinematic
+
+made, compile_loop = [], kinematic._trial_loop
+kinematic._trial_loop = lambda *kernels: made.append(compile_loop(*kernels)) or made[-1]
+experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach", "task.trials=2", "task.duration_s=1", sys.argv[1]]))
+genomes = np.random.default_rng(0).normal(size=(8, experiment.num_parameters))
+fitness = experiment.evaluate(genomes, experiment.training_trials(np.random.default_rng(0))).fitness
+stats = made[0].stats
+print(sum(stats.cache_hits.values()), sum(stats.cache_misses.values()), fitness.sum().hex())
+"""
+
+
+def test_the_fused_loop_is_compiled_once_then_loaded_and_a_new_network_is_compiled_afresh(tmp_path):
+    """The trial loop kept on disk: the next process loads it (same figures to the bit); a network
+    of another size is a new entry, never the old machine code."""
+    def use(network):
+        done = subprocess.run([sys.executable, "-c", LOOP_USE, network], capture_output=True, text=True, timeout=300,
+                              env=os.environ | {"NUMBA_CACHE_DIR": str(tmp_path)})
+        assert done.returncode == 0, done.stderr[-2000:]
+        hits, misses, fitness = done.stdout.split()
+        return int(hits), int(misses), fitness
+
+    first, again, other = use("network.hidden=4"), use("network.hidden=4"), use("network.hidden=3")
+    assert first[:2] == (0, 1) and again[:2] == (1, 0) and again[2] == first[2]
+    assert other[:2] == (0, 1) and other[2] != first[2]

@@ -36,6 +36,7 @@ import numpy as np
 from farsa import lane_math
 from farsa.errors import FarsaError
 from farsa.interfaces import KERNEL_OPTIONS, ComponentConfig, Engine, kernel_function
+from farsa.kernel_cache import cache_on_disk
 from farsa.registry import register
 
 from ._batch import ArraySimulation, numba_threads, running
@@ -190,8 +191,8 @@ def _trial_loop(sense, think, act, goes_on):
     """The trials of the blocks first, first + stride, ..., as the step loop runs them (read, network,
     write, step, task), compiled with these kernels inlined. A block's simulations run in lockstep,
     lane-major, until all have ended; one that has ended keeps its joints (and its steps run) while
-    the rest go on. Once a process for each set of kernels (a few seconds; not cacheable, since the
-    kernels are its constants); it holds no GIL, so threads run it on interleaved blocks."""
+    the rest go on. Compiled once for each set of kernels (a few seconds) and kept on disk under
+    what it is made of (farsa.kernel_cache); it holds no GIL, so threads run it on interleaved blocks."""
 
     @numba.njit(nogil=True, error_model=KERNEL_OPTIONS["error_model"], fastmath={"contract"})
     def run(first, stride, blocks, steps, qpos, qvel, ctrl, mocap_pos, site_xpos, failed, going, servo_qpos, servo_dof,
@@ -225,7 +226,7 @@ def _trial_loop(sense, think, act, goes_on):
                 if running == 0:
                     break
 
-    return run
+    return cache_on_disk(run)
 
 
 def _folded_chain(model: mujoco.MjModel, rot: np.ndarray) -> tuple:
