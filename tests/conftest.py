@@ -20,6 +20,16 @@ QUICK = ["task.trials=12", "task.duration_s=4", "algorithm.generations=2"]
 ONE_RAY = pytest.mark.xdist_group("ray")
 
 
+def pytest_collection_modifyitems(config, items):
+    """A module's tests that use its module-scoped fixtures (a run made once for them) run on one
+    worker, so that the run is made once, not once a worker."""
+    for item in items:
+        fixtures = item._fixtureinfo.name2fixturedefs
+        if not item.get_closest_marker("xdist_group") and any(
+                defs[-1].scope == "module" for name in item.fixturenames if (defs := fixtures.get(name))):
+            item.add_marker(pytest.mark.xdist_group(f"fixtures-of-{item.module.__name__}"))
+
+
 def _launcher(name: str, plugin: str):
     """hydra/launcher=name, a plugin of the cluster extra: a slow case, skipped without it."""
     missing = importlib.util.find_spec(f"hydra_plugins.{plugin}") is None

@@ -153,6 +153,7 @@ def _press_until(page, key: str, shown: tuple, tries: int = 3) -> str:
 
 
 @NEEDS_CHROMIUM
+@pytest.mark.slow  # minutes of software WebGL: the slow checks, which CI runs too
 def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_as_the_cli_does(reach_run, tmp_path):
     from playwright.sync_api import sync_playwright
 
@@ -448,6 +449,7 @@ def _projection(camera, point) -> np.ndarray:
 
 
 @NEEDS_CHROMIUM
+@pytest.mark.slow  # minutes of software WebGL: the slow checks, which CI runs too
 def test_a_grasp_judged_in_a_real_browser_framed_touching_and_named(tmp_path):
     """The grasp pilot's seed 4 (outputs/long-runs) on the page: the camera frames the ball at load, playing
     trial 1 (area 1, where it grasps) reaches the hand's first touch of the ball, whose contacts the 3D view
