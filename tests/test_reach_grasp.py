@@ -45,6 +45,23 @@ def test_scripted_grasp_lifts_ball(grasp_experiment):
     assert (per_trial[0] > 1.8).all()
 
 
+def test_a_table_lowered_first_then_gone_still_leaves_the_scripted_grasp_holding():
+    """task.table_lowering_steps=20: the table sinks 1 cm a step for 1 s, then goes; a ball held
+    in the hand stays held (the pilot's genomes, whose arms spring when the table goes at once,
+    hold none this way: docs/studies/massera2014.md)."""
+    experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", HOLD_5_S, "task.table_lowering_steps=20"]))
+    task, balls = experiment.task, placements(experiment.task)
+    table = []
+    observe = lambda step, sim, inputs, outputs: table.append(sim.mocap_pos[0, task.table_mocap, 2])
+    _, _, details = experiment.evaluate(None, {"ball": balls}, controller=scripted_controller(experiment, balls),
+                                        observer=observe)
+    top = task.table_pos[2]
+    np.testing.assert_allclose(np.array(table)[[task.steps - 1, task.steps, task.steps + 19]] - top,
+                               [0.0, -0.01, -0.2], atol=1e-12)  # (the observer sees a step's change at the next)
+    assert table[task.steps + 20] < top - 10
+    assert details["success"][0].all() and (details["o_z"][0] > 0.05).all()
+
+
 @pytest.mark.slow
 def test_scripted_grasp_holds_at_6_substeps_but_not_5():
     """engine.substeps=6 (8.3 ms, the bench's cheaper physics) holds all 20 placements; 5 (10 ms) drops some."""

@@ -71,6 +71,10 @@ class ReachGraspConfig(TaskConfig):
     arm_body: str = "r_shoulder_1"  # the grasping arm's root: a ball that touches anything else of the robot is braced, not held
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = ranged(0.05, gt=0, le=10)  # m: a held ball has fallen less than this after the table went
+    # 0: the table goes at once (the paper's); N: it is first lowered at table_lowering_speed for N
+    # steps, so that an arm pressed on it follows it down instead of springing (a stricter hold test)
+    table_lowering_steps: int = ranged(0, ge=0, le=100000)
+    table_lowering_speed: float = ranged(0.2, gt=0, le=100)  # m/s
     # a ball is lost (its trial ends early) once this far below its start (off the table: G and
     # success are 0 whatever follows), or this far beyond the ball areas' squares on the table
     lost_drop: float = ranged(0.1, gt=0, le=100)  # m
@@ -230,6 +234,10 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
             self.palm_end = sim.site_xpos[:, self.hand_site].copy()
             self.touched_end = self._ball_state(sim)[1]
+        lowering = self.cfg.table_lowering_steps
+        if self.steps - 1 <= step < self.steps - 1 + lowering:
+            sim.mocap_pos[:, self.table_mocap, 2] -= self.cfg.table_lowering_speed / self.cfg.control_hz
+        elif step == self.steps - 1 + lowering:
             sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
         if step == self.steps + self.hold_steps - 1:
             self.paper_test = self._ball_state(sim)
