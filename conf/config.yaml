@@ -18,6 +18,7 @@ test:
   clamp: null   # action=test: neurons fixed at a value, e.g. {motor.3: 0.5}
   genome: null  # action=test: one individual, no selection: generation:K (its champion), candidate:K (final population) or result (as logged); null: select again
   cell: null    # action=test on a quality-diversity run: a cell's elite, [i, j] (grid indices) or best; no selection
+  task: null    # action=test: the run's task settings changed for the test, e.g. {table_lowering_steps: 20}
 selection:      # the genome post-evaluated at the end of a run and by action=test: the best of these on one fixed set of trials
   parents: true   # the final population's (a GA's parents)
   champions: 20   # and up to 20 distinct per-generation champions (the best logged fitness per trial)

@@ -37,6 +37,9 @@ class TestConfig:
     genome: Optional[str] = None
     # a quality-diversity run's elite, tested as it is: [i, j] (its grid cell) or best (the fittest elite)
     cell: Any = None
+    # the task's settings changed for the test, {table_lowering_steps: 20}: the same individual on a
+    # stricter test (the command line's task.* settings are the run's own under action=test)
+    task: Any = None
 
 
 @dataclasses.dataclass

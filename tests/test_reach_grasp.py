@@ -338,3 +338,17 @@ def test_a_re_test_runs_its_batch_on_the_threads_given_not_the_runs(short_grasp_
     assert built["experiment"].engine.threads == 1
     assert _off_main_thread_share(test_on(2)) > 0.2  # two: the physics is shared with a second thread
     assert built["experiment"].engine.threads == 2
+
+
+def test_test_task_changes_the_runs_task_for_the_test_and_a_misspelt_setting_is_named(short_grasp_run):
+    """action=test's test.task: the same individual on a stricter test (the table lowered first);
+    a setting the task lacks is refused by name, with the task's settings listed."""
+    from farsa.errors import FarsaError
+    from farsa.runs.post_evaluate import select_and_post_evaluate
+
+    record, cfg = RunRecord(short_grasp_run), farsa.compose(SHORT_RUN[:2])
+    assert record.config.task.table_lowering_steps == 0
+    report, _, experiment = select_and_post_evaluate(cfg, record, threads=1, genome="result", task={"table_lowering_steps": 5})
+    assert experiment.task.cfg.table_lowering_steps == 5 and report["trials"] == 8
+    with pytest.raises(FarsaError, match=r"test.task: the task reach_grasp has no setting table_lowerin_steps \(its settings: .*table_lowering_steps"):
+        select_and_post_evaluate(cfg, record, threads=1, genome="result", task={"table_lowerin_steps": 5})

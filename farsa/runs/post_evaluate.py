@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pathlib
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from ..errors import FarsaError
 from ..runread import RunRecord
@@ -20,10 +20,11 @@ def post_evaluate_run(cfg: DictConfig, run_dir: pathlib.Path) -> int:
     clamp = neuron_clamp(cfg.test.lesion, cfg.test.clamp)
     report, picked, experiment = select_and_post_evaluate(cfg, record, engine=cfg.test.engine, clamp=clamp,
                                                           threads=int(cfg.engine.threads), genome=cfg.test.genome,
-                                                          cell=cfg.test.cell)
+                                                          cell=cfg.test.cell, task=cfg.test.task)
     changes = [f"test.run={cfg.test.run}"] + [f"{k}={v}" for k, v in (("test.engine", cfg.test.engine), ("clamp", clamp),
                                                                       ("test.genome", cfg.test.genome),
-                                                                      ("test.cell", cfg.test.cell)) if v]
+                                                                      ("test.cell", cfg.test.cell),
+                                                                      ("test.task", cfg.test.task)) if v]
     fixed = next((f"{k}={v}" for k, v in (("test.genome", cfg.test.genome), ("test.cell", cfg.test.cell)) if v is not None), None)
     if fixed:
         print(f"testing {picked['winner_source']} ({fixed}: no selection)")
@@ -37,15 +38,17 @@ def post_evaluate_run(cfg: DictConfig, run_dir: pathlib.Path) -> int:
 
 
 def select_and_post_evaluate(cfg, record: RunRecord, engine: str | None = None, clamp: dict | None = None,
-                             threads: int = 0, genome: str | None = None, cell=None):
+                             threads: int = 0, genome: str | None = None, cell=None, task=None):
     """action=test's figures: the run's candidates (its checkpoint's population and its champions,
     as cfg.selection says) re-tested with `clamp` on the network, the best post-evaluated, on
     `threads` (0: every core); with `genome` (test.genome) or `cell` (test.cell: a quality-diversity
-    run's elite of that cell, or the best), that one individual, not selected.
+    run's elite of that cell, or the best), that one individual, not selected; `task` (test.task):
+    settings of the run's task changed for the test.
     Returns (the post-evaluation report, the /farsa/selection record, the experiment)."""
     from . import checkpoint, selection
 
-    experiment = rebuild(record, engine=engine, clamp=clamp, threads=threads)
+    experiment = rebuild(record, engine=engine, clamp=clamp, threads=threads,
+                         task=OmegaConf.to_container(task) if isinstance(task, DictConfig) else task)
     stored = checkpoint.load(record.dir) if (record.dir / checkpoint.NAME).exists() else None
     state = stored["algorithm"] if stored else {}
     curriculum = stored["curriculum"] if stored else experiment.task.initial_curriculum()

@@ -9,6 +9,7 @@ with the curriculum as it stood when that generation was evaluated.
 from __future__ import annotations
 
 import numpy as np
+from omegaconf import OmegaConf
 
 from ..config import engine_config
 from ..errors import FarsaError
@@ -25,12 +26,25 @@ def neuron_clamp(lesion=(), clamp=None) -> dict[str, float]:
     return merged
 
 
-def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None, threads: int = 0):
+def rebuild(run: RunRecord, engine: str | None = None, clamp: dict | None = None, threads: int = 0,
+            task: dict | None = None):
     """The run's experiment, as compiled for it, on `engine` if given, with `clamp` on the network,
-    on `threads` of this machine (0: every core) whatever the run used: results do not depend on it."""
+    `task`'s settings changed on its task, on `threads` of this machine (0: every core) whatever
+    the run used: results do not depend on it."""
     from ..experiment import Experiment
 
     cfg = run.config
+    if task:
+        import dataclasses
+
+        from ..registry import lookup
+
+        settings = {f.name for f in dataclasses.fields(lookup("task", cfg.task.name).Config)}  # today's, for an older run too
+        unknown = sorted(set(task) - settings)
+        if unknown:
+            raise FarsaError(f"test.task: the task {cfg.task.name} has no setting {', '.join(unknown)} "
+                             f"(its settings: {', '.join(sorted(settings))})")
+        cfg.task = OmegaConf.merge(cfg.task, task)
     cfg.evaluator = {"name": "local"}  # a test or replay runs here, wherever the run evolved
     if engine:
         cfg.engine = engine_config(engine)
