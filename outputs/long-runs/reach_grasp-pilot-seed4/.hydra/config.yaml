@@ -218,7 +218,7 @@ network:
   clamp: null
 algorithm:
   name: steady_state
-  generations: 500
+  generations: 600
   weight_range: 5.0
   parents: 20
   mutation_rate: 0.05

@@ -117,13 +117,13 @@ hydra:
     task:
     - seed=4
     - engine.threads=1
-    - algorithm.generations=500
+    - algorithm.generations=600
     - resume=true
     - +experiment=icub_reach_grasp
   job:
     name: farsa
     chdir: false
-    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=500,engine.threads=1,resume=true,seed=4
+    override_dirname: +experiment=icub_reach_grasp,algorithm.generations=600,engine.threads=1,resume=true,seed=4
     id: ???
     num: ???
     config_name: config

@@ -1,5 +1,5 @@
 - seed=4
 - engine.threads=1
-- algorithm.generations=500
+- algorithm.generations=600
 - resume=true
 - +experiment=icub_reach_grasp
