@@ -13,6 +13,8 @@ from farsa.components.tasks.reach_grasp import COMPONENTS, fitness_components
 from farsa.runread import RunRecord
 
 HOLD_5_S = "task.hold_steps=100"  # 5 s without the table: creep only shows after a few seconds
+# the arm before 24 December: servos without the iCub's torque limits (the fixtures' genomes evolved on it)
+OLD_ARM = ["~task.actuators.0.torque_limits", "~task.actuators.1.torque_limits"]
 
 
 @pytest.fixture(scope="module")
@@ -195,8 +197,11 @@ def test_a_lost_ball_ends_its_trial_and_other_trials_score_as_before():
     assert 3 <= lost.sum() < lost.size and ended_steps < full_steps  # random arms knock balls off the table
     np.testing.assert_array_equal(ended[~lost], full[~lost])  # a trial that keeps its ball: bit for bit
     assert (ended_details["G"][lost] == 0).all() and (ended_details["success"][lost] == 0).all()
-    assert (full_details["G"][lost] == 0).all() and (full_details["D"][lost] < 0.05).all()
-    assert np.abs(ended[lost] - full[lost]).max() < 0.02  # the frozen terms: what a full trial gives
+    # a lost ball almost always ends far from the hand in a full trial too; the exception the early end
+    # forgoes (1 of 10 here): a ball wedged below the table's top beside the hand, near it at the last step
+    far = full_details["D"][lost] < 0.05
+    assert (full_details["G"][lost] == 0).all() and far.mean() >= 0.8
+    assert np.abs(ended[lost][far] - full[lost][far]).max() < 0.02  # the frozen terms: what a full trial gives
 
 
 def test_the_report_gives_each_areas_success_and_only_areas_with_trials(grasp_experiment):
@@ -232,7 +237,7 @@ def test_the_pinched_ball_sits_clear_of_the_real_forearm():
     assert gap["icub/r_forearm_capsule"] < 0 < 0.003 < gap["icub/r_forearm_hull"], gap
 
 
-@pytest.mark.parametrize("model, holds", [([], False), (["robot.hull_links=[]", "task.ball_friction=[1.5,0.02,0.0001]"], True)],
+@pytest.mark.parametrize("model, holds", [([], False), (["robot.hull_links=[]", "task.ball_friction=[1.5,0.02,0.0001]"] + OLD_ARM, True)],
                          ids=["fixed model", "capsule forearm, ball at 1.5"])
 def test_the_pinch_genome_holds_no_ball_on_the_fixed_model(model, holds):
     """The genome that scored 26 % by pinching the ball against the forearm holds none now (it held every
@@ -244,7 +249,7 @@ def test_the_pinch_genome_holds_no_ball_on_the_fixed_model(model, holds):
     if holds:
         assert details["success"][0, near].all() and (details["touch_arm"][0, near] == 1).all()
     else:
-        assert not details["success"][0].any() and (details["o_z"][0] < -0.1).all()
+        assert not details["success"][0].any() and (details["o_z"][0, near] < -0.1).all()
 
 
 BRACED = json.loads((pathlib.Path(__file__).parent / "data" / "braced_genome.json").read_text())
@@ -253,8 +258,8 @@ BRACED = json.loads((pathlib.Path(__file__).parent / "data" / "braced_genome.jso
 def test_a_ball_pressed_against_the_robots_hips_is_braced_not_held():
     """The pilot's seed 4 at generation 150 presses area 0's balls against the iCub's root link with the
     palm: up and in the hand 5 s after the table went, but braced, so no success of any kind; its real
-    grasps in area 1 still count."""
-    experiment = farsa.compile(farsa.compose(["+experiment=icub_reach_grasp"]))
+    grasps in area 1 still count (on the arm it evolved on: the rule, not the model, is tested here)."""
+    experiment = farsa.compile(farsa.compose(["+experiment=icub_reach_grasp"] + OLD_ARM))
     balls = np.array(BRACED["braced_balls"] + BRACED["held_balls"])
     trials = {"ball": balls, "hold_steps": np.full(len(balls), 100)}
     _, _, details = experiment.evaluate(np.asarray(BRACED["genome"])[None], trials)

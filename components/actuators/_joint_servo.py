@@ -7,6 +7,7 @@ from typing import Dict, List
 
 import numpy as np
 
+from farsa.errors import FarsaError
 from farsa.interfaces import Actuator, DeviceConfig, Kernel, PerJoint, kernel_function
 from farsa.ranges import ranged
 
@@ -19,6 +20,9 @@ class JointServoConfig(DeviceConfig):
     max_speed: float = ranged(45.0, gt=0, le=1e6)  # deg/s
     kp: float = ranged(200.0, gt=0, le=1e6)  # N·m/rad
     kv: float = ranged(5.0, ge=0, le=1e6)  # N·m·s/rad
+    # the most torque each listed joint's servo gives, N·m (a joint not listed: no limit); without
+    # one a servo whose target has run past a blocked joint pushes with kp times the gap
+    torque_limits: Dict[str, float] = ranged(factory=dict, gt=0, le=1e6)
 
 
 class JointServo(PerJoint, Actuator):
@@ -29,10 +33,15 @@ class JointServo(PerJoint, Actuator):
     """
 
     def build(self, world) -> None:
+        unknown = sorted(set(self.cfg.torque_limits) - set(self.cfg.joints))
+        if unknown:
+            raise FarsaError(f"actuator {self.name}: torque_limits names {', '.join(unknown)}, not among its joints "
+                             f"({', '.join(self.cfg.joints)})")
         for joint in self.cfg.joints:
+            limit = self.cfg.torque_limits.get(joint)
             world.robot.actuator.add(
-                "position", name=f"{self.name}_{joint}", joint=joint, kp=self.cfg.kp, kv=self.cfg.kv
-            )
+                "position", name=f"{self.name}_{joint}", joint=joint, kp=self.cfg.kp, kv=self.cfg.kv,
+                **({"forcelimited": True, "forcerange": [-limit, limit]} if limit else {}))
 
     def bind(self, world) -> None:
         model = world.model

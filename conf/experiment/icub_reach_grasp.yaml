@@ -35,11 +35,17 @@ task:
       sites: [r_thumb_tip, r_index_tip, r_middle_tip, r_ring_tip, r_little_tip, r_palm_1, r_palm_2, r_palm_3, r_palm_4]
     - {name: image_offset, camera: eye, point: ball, reference: centre, tag: red_blob}   # the reflex's eyes
   actuators:
-    - {name: joint_angle, joints: [torso_pitch, torso_yaw], max_speed: 45.0, gain: 5.0}  # T0, T1
+    # the iCub's joint torques (N·m), from icub-models' URDFs that list them (iCubGenova03,
+    # iCubLisboa01, iCubNancy01; the model's own iCubGenova01 gives placeholders of 50000): without
+    # them an arm pressed on the table stored hundreds of N·m and sprang when the table went
+    - {name: joint_angle, joints: [torso_pitch, torso_yaw], max_speed: 45.0, gain: 5.0,   # T0, T1
+       torque_limits: {torso_pitch: 36, torso_yaw: 80}}
     - name: joint_angle                                                                   # RA0-RA6
       joints: [r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow, r_wrist_prosup, r_wrist_pitch, r_wrist_yaw]
       max_speed: 45.0
       gain: 5.0
+      torque_limits: {r_shoulder_pitch: 84, r_shoulder_roll: 84, r_shoulder_yaw: 34, r_elbow: 20, r_wrist_prosup: 0.45,
+                      r_wrist_pitch: 0.65, r_wrist_yaw: 0.65}
     - name: hand_flexion                                                                  # RF0
       closure: {r_index_1: 100, r_index_2: 100, r_index_3: 80, r_middle_1: 100, r_middle_2: 100, r_middle_3: 80,
                 r_ring_1: 100, r_ring_2: 100, r_ring_3: 80, r_little_1: 100, r_little_2: 100, r_little_3: 80,
