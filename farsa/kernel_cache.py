@@ -20,7 +20,11 @@ import types
 import numpy as np
 from numba.core.caching import FunctionCache
 from numba.core.dispatcher import Dispatcher
-from numba.core.extending import _Intrinsic
+
+try:  # numba's class of @intrinsic functions (farsa.lane_math's), a private name: kept out of the key if absent
+    from numba.core.extending import _Intrinsic
+except ImportError:  # pragma: no cover - another numba
+    _Intrinsic = ()
 
 _NUMBERS = (bool, int, float, complex, str, bytes, type(None), np.generic)
 

@@ -65,14 +65,15 @@ def test_a_table_lowered_first_then_gone_still_leaves_the_scripted_grasp_holding
 
 
 @pytest.mark.slow
-def test_scripted_grasp_holds_at_6_substeps_but_not_5():
-    """engine.substeps=6 (8.3 ms, the bench's cheaper physics) holds all 20 placements; 5 (10 ms) drops some."""
+def test_scripted_grasp_holds_down_to_3_substeps_but_not_2():
+    """engine.substeps=6 (8.3 ms, the bench's cheaper physics) and 3 (16.7 ms) hold all 20 placements; 2
+    (25 ms) drops them. (On the arm without the iCub's torque limits, 5 substeps already dropped 4.)"""
     held = {}
-    for substeps in (6, 5):
+    for substeps in (6, 3, 2):
         experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", HOLD_5_S, f"engine.substeps={substeps}"]))
         _, _, details = scripted_grasp(experiment, placements(experiment.task))
         held[substeps] = int(((details["o_z"][0] > 0.05) & details["success"][0].astype(bool)).sum())
-    assert held[6] == 20 and held[5] < 20, held
+    assert held[6] == 20 and held[3] == 20 and held[2] < 20, held
 
 
 def test_15_sensors_10_actuators_and_the_frozen_reflex(grasp_experiment):
