@@ -187,7 +187,9 @@ def test_the_page_in_a_real_browser_draws_the_robot_drives_a_motor_and_lesions_a
             page.keyboard.press("Space")
             page.wait_for_function("() => document.body.innerText.includes('(playing)')", timeout=30000)
             # space pauses it, unless the trial ended first (the reach ends a trial once the arm is still)
-            _press_until(page, "Space", ("(paused)", "(finished)"))
+            if _press_until(page, "Space", ("(paused)", "(finished)")) == "(finished)":
+                _press(page, "restart")  # a finished trial takes no more steps: the drive below needs one
+                page.wait_for_function("() => document.body.innerText.includes('(paused)')", timeout=60000)
             free = _motors(page)
             assert len(free) == 6 and free[0] != 0.25
             # drive motor.0 by hand: from the next step its output is the slider's
