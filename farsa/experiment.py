@@ -173,9 +173,10 @@ class Experiment:
         """The task's report for one individual over its post-evaluation set."""
         trials = trials or self.task.post_evaluation_trials()
         started = time.perf_counter()
-        fitness, _, details = self.evaluate(np.atleast_2d(params)[:1], trials, curriculum=curriculum)
+        _, per_trial, details = self.evaluate(np.atleast_2d(params)[:1], trials, curriculum=curriculum)
+        headline = ~(details["retest"][0] > 0) if "retest" in details else np.ones(per_trial.shape[1], dtype=bool)
         report = self.task.report({k: v[0] for k, v in details.items()})
-        return {"fitness": float(fitness[0]), "wall_s": round(time.perf_counter() - started, 3)} | report
+        return {"fitness": float(per_trial[0, headline].sum()), "wall_s": round(time.perf_counter() - started, 3)} | report
 
     def demonstrations(self, trials: dict, curriculum: dict | None = None):
         """What the task's teacher (Task.scripted_controller) commands at every step of every trial

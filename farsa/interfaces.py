@@ -513,7 +513,9 @@ class Task(WorldPart, abc.ABC):
 
     @abc.abstractmethod
     def post_evaluation_trials(self) -> dict:
-        """The fixed trials a champion is post-evaluated on."""
+        """The fixed trials a champion is post-evaluated on. A task may add a stricter second pass
+        of them, flagged per trial by its score's details["retest"]: the post-evaluation's fitness
+        counts the first pass only, and the task's report says what the retest adds."""
 
     @abc.abstractmethod
     def reset(self, sim, trials: dict, individuals: int) -> None:

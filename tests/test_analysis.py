@@ -165,7 +165,7 @@ def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
     out = analysis("grasp-success", grasp_sweep)
     table, picture, areas = out[-3:]
     text = open(table).read()
-    assert "| success % | held 5 s % | lifted % | palm spread cm |" in text
+    assert "| success % | held 5 s % | lifted % | held lowered % | palm spread cm |" in text
     rows = [row for row in text.splitlines() if row.startswith("| ") and row[2].isdigit()]
     assert [row.split("|")[2].strip() for row in rows] == ["1", "2"]  # one row per replication, with its seed
     [axes] = assert_picture(picture)
@@ -176,7 +176,7 @@ def test_grasp_success_writes_table_2_and_the_components(grasp_sweep):
         by_area = run.post_evaluation["by_area"]
         ends = sorted([a["palm y cm"], a["palm x cm"]] for a in by_area)
         np.testing.assert_allclose(sorted(map(list, palms["points"][1])), ends)
-        assert len(rates["bars"]) == 3 * len(by_area) and len(touches["bars"]) == 4 * len(by_area)  # fingers, palm, arm, body
+        assert len(rates["bars"]) == 4 * len(by_area) and len(touches["bars"]) == 4 * len(by_area)  # 4 rates; fingers, palm, arm, body
     for key in ("D", "T", "O", "C", "Q", "G"):  # each component: the mean over the champions' trials, per generation
         plotted = [entry for entry in axes["lines"] if entry["label"].startswith(f"{key}:")]
         expected = np.mean([[np.mean(b["trials"][key]) for b in run.best] for run in runs], axis=0)

@@ -47,6 +47,28 @@ def test_scripted_grasp_lifts_ball(grasp_experiment):
     assert (per_trial[0] > 1.8).all()
 
 
+def test_the_springing_arm_genome_holds_balls_the_table_leaves_at_once_but_none_it_lowers_first():
+    """The pilot's seed 4 at 500 (the arm before its torque limits, as its run recorded it): its
+    arm, wound up against the table, throws area 1's balls into the palm when the table vanishes.
+    The post-evaluation's fourth figure, the same balls with the table lowered first, holds none."""
+    from farsa.runs.post_evaluate import select_and_post_evaluate
+
+    record = RunRecord(pathlib.Path(__file__).resolve().parents[1] / "outputs" / "long-runs" / "reach_grasp-pilot-seed4")
+    report, _, experiment = select_and_post_evaluate(farsa.compose(["+robot=icub", "+task=reach_grasp"]), record, threads=1,
+                                                     genome="result", task={"post_evaluation_trials": 12})
+    assert not experiment.actuators[1].cfg.torque_limits  # the old arm
+    assert report["success_rate"] == report["lifted_rate"] == 0.25 and report["held_lowered_rate"] == 0.0
+    assert [row["success %"] for row in report["by_area"]] == [0.0, 100.0, 0.0, 0.0]
+
+
+def test_a_post_evaluations_fitness_counts_the_first_pass_of_its_balls_only():
+    experiment = farsa.compile(farsa.compose(SHORT_RUN[:6]))
+    genome = np.random.default_rng(3).uniform(-1, 1, experiment.num_parameters)
+    first = {k: v[:8] for k, v in experiment.task.post_evaluation_trials().items()}
+    fitness, _, _ = experiment.evaluate(genome, first)
+    assert experiment.post_evaluate(genome)["fitness"] == pytest.approx(float(fitness[0]), rel=1e-12)
+
+
 def test_a_table_lowered_first_then_gone_still_leaves_the_scripted_grasp_holding():
     """task.table_lowering_steps=20: the table sinks 1 cm a step for 1 s, then goes; a ball held
     in the hand stays held (the pilot's genomes, whose arms spring when the table goes at once,
@@ -277,16 +299,21 @@ def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
     experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "task.post_evaluation_trials=8",
                                               "task.trial_steps=200"]))
     balls = placements(experiment.task)[[0, 5, 10, 15]]  # each area's centre
-    scripted = scripted_controller(experiment, balls)
-    trials = experiment.task.post_evaluation_trials() | {"ball": balls, "hold_steps": np.full(4, 100)}
-    assert experiment.task.post_evaluation_trials()["hold_steps"].tolist() == [100] * 8  # 5 s at 20 Hz
-    _, _, details = experiment.evaluate(None, trials, controller=scripted)
+    drawn = experiment.task.post_evaluation_trials()
+    assert drawn["hold_steps"].tolist() == [100] * 16  # 5 s at 20 Hz
+    # the same 8 balls twice: the table goes at once, then it is lowered for 20 steps first
+    assert drawn["lowering_steps"].tolist() == [0] * 8 + [20] * 8 and (drawn["ball"][:8] == drawn["ball"][8:]).all()
+    trials = {"ball": np.tile(balls, (2, 1)), "hold_steps": np.full(8, 100), "lowering_steps": np.repeat([0, 20], 4)}
+    _, _, details = experiment.evaluate(None, trials, controller=scripted_controller(experiment, trials["ball"]))
     report = experiment.task.report({k: v[0] for k, v in details.items()})
-    assert report["success_rate"] == report["held_long_rate"] == report["lifted_rate"] == 1.0
-    assert report["long_hold_s"] == 5.0
+    assert report["trials"] == 4  # the first pass: the paper's figures
+    assert report["success_rate"] == report["held_long_rate"] == report["lifted_rate"] == report["held_lowered_rate"] == 1.0
+    assert report["long_hold_s"] == 5.0 and report["lowering_s"] == 1.0
+    assert list(report).index("held_lowered_rate") == list(report).index("lifted_rate") + 1
     rows = report["by_area"]
     assert [r["area"] for r in rows] == [0, 1, 2, 3] and all(r["fingers touch %"] == 100.0 for r in rows)
-    assert all(r["arm touch %"] == 0.0 for r in rows)
+    assert all(r["arm touch %"] == 0.0 and r["held lowered %"] == 100.0 for r in rows)
+    scripted = scripted_controller(experiment, balls)
     # the scripted grasp goes to each ball: the palms' ends lie as far apart as the areas' centres
     areas = np.asarray(experiment.task.cfg.areas)
     assert report["palm_spread_cm"] == pytest.approx(100 * np.max(np.linalg.norm(areas[:, None] - areas[None], axis=2)), abs=2.0)

@@ -18,10 +18,13 @@ does not count. The trial count follows the paper's curriculum.
 
 The post-evaluation keeps the table away for `long_hold_steps` (5 s) and reports, beside
 the paper's success (held after its 10 steps), the ball still held at the end of the long
-hold and the ball lifted above its start; by area, where the palm ended and what the ball
+hold and the ball lifted above its start, and the same balls held with the table lowered for
+a second before it goes (an arm wound up against the table springs when it vanishes, and can
+throw the ball into the palm: lowered, it follows the table down); by area, where the palm
+ended and what the ball
 touched (fingers, palm, arm, body), so an area-blind sweep or a pocket that is not a grasp shows.
 A ball that the hand presses against the robot's own body (its trunk, its hips: anything
-outside `arm_body`'s subtree) is braced, not held: it counts in none of the three rates.
+outside `arm_body`'s subtree) is braced, not held: it counts in none of the rates.
 """
 
 from __future__ import annotations
@@ -75,6 +78,10 @@ class ReachGraspConfig(TaskConfig):
     # steps, so that an arm pressed on it follows it down instead of springing (a stricter hold test)
     table_lowering_steps: int = ranged(0, ge=0, le=100000)
     table_lowering_speed: float = ranged(0.2, gt=0, le=100)  # m/s
+    # the post-evaluation's fourth figure: the same balls again, the table lowered this many steps
+    # before it goes, then held the long hold (0: not run). An arm wound up against the table
+    # springs when it vanishes and can throw the ball into the palm; lowered, it follows it down.
+    post_evaluation_lowering_steps: int = ranged(20, ge=0, le=100000)
     # a ball is lost (its trial ends early) once this far below its start (off the table: G and
     # success are 0 whatever follows), or this far beyond the ball areas' squares on the table
     lost_drop: float = ranged(0.1, gt=0, le=100)  # m
@@ -98,6 +105,7 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
             raise FarsaError("task.curriculum.advance_at needs one rate per step between task.curriculum.trials")
         self.steps, self.trial_steps = cfg.trial_steps, cfg.trial_steps + cfg.hold_steps
         self.long_hold_extra = 0  # steps beyond the paper's hold in the trials being run (the post-evaluation's)
+        self.long_hold = 0  # the long test's steps without the table, in trials that have one
         # read every step (a config lookup costs more than the test): the hold, and when a ball is lost
         self.hold_steps, self.end_lost_trials = cfg.hold_steps, cfg.end_lost_trials
         self.lost_drop, self.lost_beyond, self.area_half_side = cfg.lost_drop, cfg.lost_beyond, cfg.area_side / 2
@@ -200,15 +208,23 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         return {"ball": balls} | (long_hold if rank_by == "held_long_rate" else {})
 
     def post_evaluation_trials(self) -> dict:
-        """The 100 balls, each held for the long hold (the paper's success is read on the way)."""
-        count = self.cfg.post_evaluation_trials
-        return {"ball": self.ball_positions(np.random.default_rng(2014), count),
-                "hold_steps": np.full(count, max(self.cfg.hold_steps, self.cfg.long_hold_steps))}
+        """The 100 balls, each held for the long hold (the paper's success is read on the way), and
+        the same balls again with the table lowered first (post_evaluation_lowering_steps)."""
+        c = self.cfg
+        balls = self.ball_positions(np.random.default_rng(2014), c.post_evaluation_trials)
+        passes = 2 if c.post_evaluation_lowering_steps and not c.table_lowering_steps else 1
+        lowering = np.repeat([c.table_lowering_steps, c.post_evaluation_lowering_steps][:passes], len(balls))
+        return {"ball": np.tile(balls, (passes, 1)), "hold_steps": np.full(len(lowering), max(c.hold_steps, c.long_hold_steps)),
+                "lowering_steps": lowering}
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
         hold = int(np.max(trials["hold_steps"])) if "hold_steps" in trials else self.cfg.hold_steps
-        self.long_hold_extra = max(0, hold - self.cfg.hold_steps)
+        lowering = np.asarray(trials.get("lowering_steps", np.full(len(trials["ball"]), self.cfg.table_lowering_steps)), dtype=int)
+        self.long_hold_extra = max(0, hold + int(lowering.max(initial=0)) - self.cfg.hold_steps)
+        self.long_hold = hold if hold > self.cfg.hold_steps else 0  # steps without the table at the long test
         balls = np.tile(trials["ball"], (individuals, 1))
+        self.lowering = np.tile(lowering, individuals)
+        self.gone_at = self.steps - 1 + self.lowering  # the step at which each trial's table goes
         sim.qpos[:, self.ball_qpos:self.ball_qpos + 3] = balls
         sim.qpos[:, self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
         sim.mocap_pos[:, self.table_mocap] = self.table_pos
@@ -221,7 +237,8 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         self.lost = np.zeros(n, dtype=bool)
         self.palm_end = np.full((n, 3), np.nan)  # where the palm was when the table went
         self.touched_end = None  # which parts touched the ball then
-        self.paper_test = None  # (o_z, touching by part) after the paper's hold
+        # (o_z, touching by part) after the paper's hold and after the long one, each trial at its own step
+        self.paper_test, self.long_test = self._no_state(n), self._no_state(n)
 
     def step(self, sim, step: int) -> None:
         if step < self.steps:
@@ -234,13 +251,33 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
             self.distance = np.maximum(np.linalg.norm(gap, axis=1) - self.cfg.ball_radius, 0.0)
             self.palm_end = sim.site_xpos[:, self.hand_site].copy()
             self.touched_end = self._ball_state(sim)[1]
-        lowering = self.cfg.table_lowering_steps
-        if self.steps - 1 <= step < self.steps - 1 + lowering:
-            sim.mocap_pos[:, self.table_mocap, 2] -= self.cfg.table_lowering_speed / self.cfg.control_hz
-        elif step == self.steps - 1 + lowering:
-            sim.mocap_pos[:, self.table_mocap, 2] -= 10.0  # the table goes away
-        if step == self.steps + self.hold_steps - 1:
-            self.paper_test = self._ball_state(sim)
+        if step >= self.steps - 1:
+            lowered = (step < self.gone_at) & (self.lowering > 0)
+            if lowered.any():
+                sim.mocap_pos[lowered, self.table_mocap, 2] -= self.cfg.table_lowering_speed / self.cfg.control_hz
+            sim.mocap_pos[step == self.gone_at, self.table_mocap, 2] -= 10.0  # the table goes away
+            self._record(sim, self.paper_test, step == self.gone_at + self.hold_steps)
+            if self.long_hold:
+                self._record(sim, self.long_test, step == self.gone_at + self.long_hold)
+
+    @staticmethod
+    def _no_state(n: int) -> tuple[np.ndarray, dict]:
+        return np.full(n, np.nan), {part: np.zeros(n, dtype=bool) for part in ("fingers", "palm", "arm", "body")}
+
+    def _record(self, sim, state: tuple, due: np.ndarray) -> None:
+        """Write the ball's state (_ball_state) into `state` for the trials `due` at this step."""
+        if due.any():
+            o_z, touched = self._ball_state(sim)
+            state[0][due] = o_z[due]
+            for part, value in touched.items():
+                state[1][part][due] = value[due]
+
+    def _state_or_now(self, sim, state: tuple) -> tuple[np.ndarray, dict]:
+        """A recorded state, with the ball's state now for the trials that ended before their test."""
+        missed = np.isnan(state[0])
+        if missed.any():
+            self._record(sim, state, missed)
+        return state
 
     def _ball_state(self, sim) -> tuple[np.ndarray, dict]:
         """The ball's fall since its start (m), and which parts touch it: fingers, palm, the rest of the
@@ -270,7 +307,7 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         return np.flatnonzero(~self.lost) if self.lost.any() else None
 
     def score(self, sim, trials: dict, curriculum: dict) -> tuple[np.ndarray, dict]:
-        o_z, touched = self.paper_test if self.paper_test is not None else self._ball_state(sim)
+        o_z, touched = self._state_or_now(sim, self.paper_test)
         components = fitness_components(self.distance, self.palm_contact, self.extension_steps, self.digits_touching, o_z)
         # a lost ball ends the trial far from the hand (on the floor): D and G are 0, as in a full trial
         for term in ("D", "G"):
@@ -284,10 +321,12 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
                                 "lost": self.lost.astype(float), "palm_x": palm[:, 0], "palm_y": palm[:, 1],
                                 "palm_z": palm[:, 2]} \
             | {f"touch_{part}": (self.touched_end or touched)[part].astype(float) for part in touched}
-        if self.long_hold_extra:  # these trials had the long hold: read it now
-            long_z, long_touched = self._ball_state(sim)
+        if self.long_hold:  # these trials had the long hold
+            long_z, long_touched = self._state_or_now(sim, self.long_test)
             details["held_long"] = self._held(long_z, long_touched).astype(float)
             details["braced_long"] = self._braced(long_z, long_touched).astype(float)
+        if self.lowering.any() and not self.lowering.all():  # the post-evaluation's second pass of its balls
+            details["retest"] = (self.lowering > 0).astype(float)
         return fitness, details
 
     # -- curriculum ---------------------------------------------------------------------
@@ -332,6 +371,18 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         """The paper's success rate, with the long hold's and the lift's beside it, and by area:
         each rate, where the palm ended (its spread across areas: one place for all is area-blind)
         and what touched the ball when the table went."""
+        if "retest" in details:  # the post-evaluation's second pass of its balls, the table lowered first
+            lowered = details["retest"] > 0
+            gentle = self.report({k: v[lowered] for k, v in details.items() if k != "retest"})
+            report = self.report({k: v[~lowered] for k, v in details.items() if k != "retest"})
+            rate = "held_long" if "held_long_rate" in gentle else "success"
+            gentle_by_area = {row["area"]: row[f"{rate} %"] for row in gentle["by_area"]}
+            for row in report["by_area"]:
+                row["held lowered %"] = gentle_by_area.get(row["area"])
+            at = list(report).index("lifted_rate") + 1  # the figure beside the other three
+            return dict([*list(report.items())[:at], ("held_lowered_rate", gentle[f"{rate}_rate"]),
+                         ("lowering_s", round(self.cfg.post_evaluation_lowering_steps / self.cfg.control_hz, 3)),
+                         *list(report.items())[at:]])
         count = len(details["success"])
         area = self.area_of_trial(count)
         drawn = np.unique(area)  # fewer trials than areas: only those drawn

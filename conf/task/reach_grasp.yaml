@@ -23,6 +23,7 @@ area_side: 0.04
 success_drop: 0.05
 table_lowering_steps: 0     # 0: the table goes at once (the paper's); N: lowered N steps first, at
 table_lowering_speed: 0.2   # this speed (m/s): an arm pressed on it follows it down instead of springing
+post_evaluation_lowering_steps: 20   # the post-evaluation's balls again, the table lowered 1 s first (0: not run)
 lost_drop: 0.1         # a trial ends once its ball is 10 cm below its start (off the table)
 lost_beyond: 0.15      # or 15 cm beyond the areas' squares (out of reach); G is then 0
 end_lost_trials: true

@@ -24,7 +24,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("runs", nargs="+", help="a sweep (multirun) dir, or run dirs, of the grasp experiment")
 
 
-STRICTER = {"held_long_rate": "held 5 s %", "lifted_rate": "lifted %"}  # beside the paper's success
+# beside the paper's success; held lowered: the same balls, the table lowered before it goes
+STRICTER = {"held_long_rate": "held 5 s %", "lifted_rate": "lifted %", "held_lowered_rate": "held lowered %"}
 
 
 def table(runs) -> str:
@@ -41,7 +42,7 @@ def table(runs) -> str:
         else:
             rates.append(100.0 * post[headline(r)])
             cells += [f"{rates[-1]:.0f}"]
-            cells += [f"{100.0 * post[k]:.0f}" if k in post else "not measured" for k in STRICTER]  # older runs had neither
+            cells += [f"{100.0 * post[k]:.0f}" if k in post else "not measured" for k in STRICTER]  # older runs lack some
             cells += [f"{post['palm_spread_cm']:.1f}" if "palm_spread_cm" in post else ""]
             cells += [f"{post['success_percent_by_area'].get(a, float('nan')):.0f}" for a in areas]
         lines.append("| " + " | ".join(cells) + " |")
@@ -59,9 +60,10 @@ def areas_figure(runs, path):
     for row, r in zip(axes, measured):
         by_area = r.post_evaluation["by_area"]
         x = np.array([a["area"] for a in by_area])
-        rates = [k for k in ("success %", "held_long %", "lifted %") if k in by_area[0]]
+        rates = [k for k in ("success %", "held_long %", "lifted %", "held lowered %") if k in by_area[0]]
+        width = 0.8 / len(rates)
         for j, key in enumerate(rates):
-            row[0].bar(x + (j - 1) * 0.27, [a[key] for a in by_area], width=0.27, label=key)
+            row[0].bar(x + (j - (len(rates) - 1) / 2) * width, [a[key] for a in by_area], width=width, label=key)
         row[0].set(xlabel="area", ylabel="% of its trials", ylim=(0, 100), xticks=x,
                    title=f"seed {r.config.seed}, generation {r.post_evaluation.get('generation', len(r.generations) - 1)}")
         row[0].legend(fontsize=8)

@@ -39,7 +39,7 @@ claims:
     reference_text: "77 %"
     unit: "% of 100 fresh balls held at the paper's test (10 steps without the table)"
     measured: {match: {algorithm.name: steady_state, task.name: reach_grasp}, figure: success_rate, scale: 100, take: highest}
-    also: [held_long_rate, lifted_rate]  # farsa's stricter measures, shown beside it
+    also: [held_long_rate, lifted_rate, held_lowered_rate]  # farsa's stricter measures, shown beside it
     budget: {generations: 2000, replications: 5}
   - id: grasp-worst-replication
     source: "section 5, Table 2: the five replications score 77, 74, 69, 66 and 50 %"
