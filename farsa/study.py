@@ -72,9 +72,13 @@ def _flat(tree: dict, prefix: str = "") -> dict:
     return found
 
 
-def read_inputs(paths: list[str]) -> tuple[list[Run], list[dict]]:
-    """The runs under the given dirs (a run, a sweep, any folder of runs) and the bench rows of .json files."""
-    runs, bench = [], []
+WITHDRAWN = "withdrawn.md"  # in a run dir: why its figures no longer count (its first line), kept as a record
+
+
+def read_inputs(paths: list[str]) -> tuple[list[Run], list[dict], dict[str, str]]:
+    """The runs under the given dirs (a run, a sweep, any folder of runs), the bench rows of .json
+    files, and the withdrawn runs found (dir name -> why), which judge no claim."""
+    runs, bench, withdrawn = [], [], {}
     for given in paths:
         path = pathlib.Path(given)
         if path.suffix == ".json" and path.is_file():
@@ -89,11 +93,14 @@ def read_inputs(paths: list[str]) -> tuple[list[Run], list[dict]]:
         if not dirs:
             raise FarsaError(f"{path}: no run log (run.mcap) in it or below it")
         for run_dir in dirs:
+            if (run_dir / WITHDRAWN).is_file():
+                withdrawn[run_dir.name] = ((run_dir / WITHDRAWN).read_text().strip().splitlines() or ["withdrawn"])[0]
+                continue
             record = RunRecord(run_dir)
             stats = record.generation_stats
             runs.append(Run(run_dir, _flat(OmegaConf.to_container(record.config, resolve=False)), record.post_evaluation,
                             stats[-1]["generation"] + 1 if stats else 0))
-    return runs, bench
+    return runs, bench, withdrawn
 
 
 def _measure(spec: dict, runs: list[Run], bench: list[dict]) -> tuple[float | None, list[str], Run | None]:
@@ -200,14 +207,17 @@ def main(argv: list[str] | None = None) -> int:
             return subprocess.call(command)
         if not args.paths:
             raise FarsaError("give the runs to judge: run dirs, sweep dirs or bench .json files (or --list, --sweep)")
-        runs, bench = read_inputs(args.paths)
+        runs, bench, withdrawn = read_inputs(args.paths)
         rows = [judge(claim, runs, bench) for claim in study["claims"]]
     except FarsaError as err:
         print(f"farsa.study: error: {err}", file=sys.stderr)
         return 2
     print(table(study, rows))
+    for name, why in withdrawn.items():
+        print(f"withdrawn, judging nothing: {name}: {why}")
     if args.out:
-        pathlib.Path(args.out).write_text(json.dumps({"study": args.name, "title": study["title"], "claims": rows}, indent=1))
+        pathlib.Path(args.out).write_text(json.dumps({"study": args.name, "title": study["title"], "claims": rows,
+                                                      "withdrawn": withdrawn}, indent=1))
         print(f"wrote {args.out}")
     return 0
 

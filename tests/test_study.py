@@ -25,10 +25,17 @@ def test_the_paper_against_the_long_runs(tmp_path, capsys):
     reach = open_run(LONG_RUNS / "reach-unsteady-urdf-farsa-ga-seed1").post_evaluation
     assert rows["reach-close-to-optimal"]["measured"] == pytest.approx(reach["reached_percent"])
     assert rows["reach-close-to-optimal"]["verdict"] == ("pass" if reach["reached_percent"] >= 90 else "falls short")
-    grasp = [open_run(p).post_evaluation for p in sorted(LONG_RUNS.glob("reach_grasp-pilot-seed*"))]
-    assert rows["grasp-best-replication"]["measured"] == pytest.approx(100 * max(p["success_rate"] for p in grasp))
-    assert rows["grasp-worst-replication"]["measured"] == pytest.approx(100 * min(p["success_rate"] for p in grasp))
-    assert rows["grasp-best-replication"]["verdict"].startswith("short so far (gen ")  # the pilot is below 2000
+    # the pilot on the torque-limited arm judges the grasp; the springing arm's runs are withdrawn (withdrawn.md)
+    withdrawn = json.loads((tmp_path / "study.json").read_text())["withdrawn"]
+    assert {f"reach_grasp-pilot-seed{s}" for s in range(1, 6)} | {"reach_grasp-cma_me-seed1"} <= set(withdrawn)
+    assert all(why.startswith("The springing arm") for why in withdrawn.values())
+    grasp = [open_run(p).post_evaluation for p in sorted(LONG_RUNS.glob("reach_grasp-torque-pilot-seed*"))]
+    if grasp:
+        assert rows["grasp-best-replication"]["measured"] == pytest.approx(100 * max(p["success_rate"] for p in grasp))
+        assert rows["grasp-worst-replication"]["measured"] == pytest.approx(100 * min(p["success_rate"] for p in grasp))
+        assert rows["grasp-best-replication"]["verdict"].startswith("short so far (gen ")  # the pilot is below 2000
+    else:
+        assert rows["grasp-best-replication"]["verdict"] == "not measured"
     assert len(rows["grasp-best-replication"]["runs"]) == len(grasp)
     assert rows["reach-unsteady-beats-steady"]["verdict"] == "not measured"  # no steady run is kept
     assert rows["reach-simulation-speed"]["verdict"] == "not measured"  # no bench file given
