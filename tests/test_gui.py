@@ -298,7 +298,13 @@ def test_the_workbench_runs_on_the_grasp_and_wheeled_runs(kind, tmp_path):
             shown = bench.evaluated.content
             assert "**success_rate" in shown and "held_long_rate" in shown and "lifted_rate" in shown
             assert "| area | trials | success % | held_long % |" in shown  # the by-area table
-            assert "intact: **success_rate" in shown
+            assert "intact: **success_rate" in shown and "held_lowered_rate" in shown
+            # the post-evaluation's second pass of its balls: the page says its table is lowered first
+            bench.trial_set.value, bench.trial.value = "post-evaluation trials", 100
+            bench.load()
+            bench.live.step(1)
+            bench.live.wait_for_step(0)
+            assert "trial 100 of 0..199, the table lowered first" in bench.status.content, bench.status.content
         bench.live.close()
     finally:
         server.stop()

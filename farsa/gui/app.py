@@ -38,6 +38,7 @@ class Workbench:
         self.clamp: dict[str, float] = {}
         self.live: LiveTrial | None = None
         self.last_drawn, self.last_charted, self.loads, self.shown_step = 0.0, 0.0, 0, 0
+        self.trial_note = ""
         self.events: list[str] = []
         model = self.experiment.model  # the robot's bodies carry its prefix ("icub/r_thumb_3"); props do not
         self.robot_bodies = {model.body(b).name.split("/")[-1] for b in range(model.nbody) if "/" in model.body(b).name}
@@ -139,6 +140,8 @@ class Workbench:
         trial = int(self.trial.value) % count
         self.trial.value = trial
         self.trace, self.events, self.trials_count = [], [], count
+        # the grasp's post-evaluation runs its balls a second time, the table lowered before it goes
+        self.trial_note = ", the table lowered first" if np.asarray(trials.get("lowering_steps", [0] * count))[trial] > 0 else ""
         self.scene.frame_next_state()  # the camera frames this trial's ball or target
         self.live = LiveTrial(self.experiment, genome, trials, trial, curriculum,
                               on_frame=lambda frame, load=self.loads: self._show(frame, load))
@@ -234,7 +237,7 @@ class Workbench:
             terms = f"were the trial to end here: {terms}"
         outputs = "".join(f"{name}: {value:.3f}  \n" for name, value in frame.outputs.items())  # hand_extension
         self.status.content = (f"**step {frame.step + 1} of {self.experiment.task.trial_steps}** ({state}), "
-                               f"trial {int(self.trial.value)} of 0..{self.trials_count - 1}  \nfitness so far: **{fitness}**  \n"
+                               f"trial {int(self.trial.value)} of 0..{self.trials_count - 1}{self.trial_note}  \nfitness so far: **{fitness}**  \n"
                                f"{terms}  \ntouching: {touching(frame.contacts)}  \n{outputs}"
                                f"motors: {' '.join(f'{m:.3f}' for m in frame.motors)}")
         self.events_text.content = "events: " + ("; ".join(self.events) if self.events else "none yet")
