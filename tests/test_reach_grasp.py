@@ -295,6 +295,23 @@ def test_a_ball_pressed_against_the_robots_hips_is_braced_not_held():
     assert report["by_area"][0]["braced 5 s %"] > 0 and "braced %" in report["by_area"][0]
 
 
+TRAP = json.loads((pathlib.Path(__file__).parent / "data" / "upper_arm_trap_genome.json").read_text())
+
+
+@pytest.mark.parametrize("arm_body, held", [("r_shoulder_1", True), ("r_forearm", False)], ids=["old rule", "default"])
+def test_a_ball_the_thumb_holds_against_the_upper_arm_is_braced_not_held(arm_body, held):
+    """The torque pilot's seed 5 at generation 50 holds area 3's balls between the thumb and the upper
+    arm, 3 cm below their start, for 5 s: held while the whole arm counted as the hand's, braced now that
+    only the forearm, wrist and hand do (task.arm_body)."""
+    experiment = farsa.compile(farsa.compose(["+experiment=icub_reach_grasp", f"task.arm_body={arm_body}"]))
+    balls = np.array(TRAP["trapped_balls"])
+    _, _, details = experiment.evaluate(np.asarray(TRAP["genome"])[None], {"ball": balls, "hold_steps": np.full(len(balls), 100)})
+    assert (details["o_z"][0] < -0.02).all() and (details["o_z"][0] > -0.05).all()  # up, below its start
+    assert (details["held_long"][0] == held).all() and (details["success"][0] == held).all()
+    assert (details["braced_long"][0] == (not held)).all() and not details["lifted"][0].any()
+    assert (details["touch_body" if not held else "touch_arm"][0] == 1).all()  # the upper arm: outside the hand's side
+
+
 def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
     experiment = farsa.compile(farsa.compose(["+robot=icub", "+task=reach_grasp", "task.post_evaluation_trials=8",
                                               "task.trial_steps=200"]))

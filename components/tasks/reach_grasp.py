@@ -23,8 +23,9 @@ a second before it goes (an arm wound up against the table springs when it vanis
 throw the ball into the palm: lowered, it follows the table down); by area, where the palm
 ended and what the ball
 touched (fingers, palm, arm, body), so an area-blind sweep or a pocket that is not a grasp shows.
-A ball that the hand presses against the robot's own body (its trunk, its hips: anything
-outside `arm_body`'s subtree) is braced, not held: it counts in none of the rates.
+A ball that the hand presses against the robot's own body (its upper arm, its trunk, its hips:
+anything outside `arm_body`'s subtree, the forearm, wrist and hand) is braced, not held: it
+counts in none of the rates.
 """
 
 from __future__ import annotations
@@ -71,7 +72,9 @@ class ReachGraspConfig(TaskConfig):
     area_side: float = ranged(0.04, ge=0, le=10)  # m: each area a square this wide, the ball at random inside
     hand_site: str = "r_palm"  # the palm centre, for D and the palm's end
     palm_geom: str = "r_palm_geom"  # the palm's geom, whose contacts with the ball are T's
-    arm_body: str = "r_shoulder_1"  # the grasping arm's root: a ball that touches anything else of the robot is braced, not held
+    # the hand's side of the arm: a ball that touches anything else of the robot (the upper arm,
+    # the trunk, the hips) is braced, not held
+    arm_body: str = "r_forearm"
     digits: Dict[str, str] = dataclasses.field(default_factory=dict)  # digit -> its first phalanx body
     success_drop: float = ranged(0.05, gt=0, le=10)  # m: a held ball has fallen less than this after the table went
     # 0: the table goes at once (the paper's); N: it is first lowered at table_lowering_speed for N

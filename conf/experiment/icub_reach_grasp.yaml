@@ -9,7 +9,7 @@ defaults:
 task:
   hand_site: r_palm
   palm_geom: r_palm_geom
-  arm_body: r_shoulder_1   # the hand's arm: a ball pressed against the trunk or hips is braced, not held
+  arm_body: r_forearm      # forearm, wrist and hand: a ball held against the upper arm, trunk or hips is braced, not held
   digits: {thumb: r_thumb_1, index: r_index_1, middle: r_middle_1, ring: r_ring_1, little: r_little_1}
   # the start posture (degrees); the left arm is welded here and never moves
   posture:
