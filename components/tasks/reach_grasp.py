@@ -21,8 +21,8 @@ the paper's success (held after its 10 steps), the ball still held at the end of
 hold and the ball lifted above its start, and the same balls held with the table lowered for
 a second before it goes (an arm wound up against the table springs when it vanishes, and can
 throw the ball into the palm: lowered, it follows the table down); by area, where the palm
-ended and what the ball
-touched (fingers, palm, arm, body), so an area-blind sweep or a pocket that is not a grasp shows.
+ended and what the ball touched (fingers, palm, arm, body), so an area-blind sweep or a pocket
+that is not a grasp shows.
 A ball that the hand presses against the robot's own body (its upper arm, its trunk, its hips:
 anything outside `arm_body`'s subtree, the forearm, wrist and hand) is braced, not held: it
 counts in none of the rates.
