@@ -64,9 +64,16 @@ def test_the_springing_arm_genome_holds_balls_the_table_leaves_at_once_but_none_
 def test_a_post_evaluations_fitness_counts_the_first_pass_of_its_balls_only():
     experiment = farsa.compile(farsa.compose(SHORT_RUN[:6]))
     genome = np.random.default_rng(3).uniform(-1, 1, experiment.num_parameters)
-    first = {k: v[:8] for k, v in experiment.task.post_evaluation_trials().items()}
+    drawn = experiment.task.post_evaluation_trials()
+    first = {k: v[:8] for k, v in drawn.items()}
     fitness, _, _ = experiment.evaluate(genome, first)
     assert experiment.post_evaluate(genome)["fitness"] == pytest.approx(float(fitness[0]), rel=1e-12)
+    # each trial carries its pass: an evaluator that splits the trials (Ray's) keeps them apart
+    _, _, second = experiment.evaluate(genome, {k: v[8:] for k, v in drawn.items()})
+    assert (second["retest"][0] == 1).all()
+    # one pass only (post_evaluation_lowering_steps=0): the paper's figures, no fourth
+    single = farsa.compile(farsa.compose(SHORT_RUN[:6] + ["task.post_evaluation_lowering_steps=0"]))
+    assert "held_lowered_rate" not in single.post_evaluate(genome) and len(single.task.post_evaluation_trials()["ball"]) == 8
 
 
 def test_a_table_lowered_first_then_gone_still_leaves_the_scripted_grasp_holding():
@@ -320,7 +327,9 @@ def test_post_evaluation_reports_the_long_hold_the_lift_and_each_area():
     assert drawn["hold_steps"].tolist() == [100] * 16  # 5 s at 20 Hz
     # the same 8 balls twice: the table goes at once, then it is lowered for 20 steps first
     assert drawn["lowering_steps"].tolist() == [0] * 8 + [20] * 8 and (drawn["ball"][:8] == drawn["ball"][8:]).all()
-    trials = {"ball": np.tile(balls, (2, 1)), "hold_steps": np.full(8, 100), "lowering_steps": np.repeat([0, 20], 4)}
+    assert drawn["retest"].tolist() == [0] * 8 + [1] * 8
+    trials = {"ball": np.tile(balls, (2, 1)), "hold_steps": np.full(8, 100), "lowering_steps": np.repeat([0, 20], 4),
+              "retest": np.repeat([0, 1], 4)}
     _, _, details = experiment.evaluate(None, trials, controller=scripted_controller(experiment, trials["ball"]))
     report = experiment.task.report({k: v[0] for k, v in details.items()})
     assert report["trials"] == 4  # the first pass: the paper's figures

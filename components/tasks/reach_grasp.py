@@ -218,7 +218,7 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         passes = 2 if c.post_evaluation_lowering_steps and not c.table_lowering_steps else 1
         lowering = np.repeat([c.table_lowering_steps, c.post_evaluation_lowering_steps][:passes], len(balls))
         return {"ball": np.tile(balls, (passes, 1)), "hold_steps": np.full(len(lowering), max(c.hold_steps, c.long_hold_steps)),
-                "lowering_steps": lowering}
+                "lowering_steps": lowering, "retest": np.repeat(np.arange(passes), len(balls))}
 
     def reset(self, sim, trials: dict, individuals: int) -> None:
         hold = int(np.max(trials["hold_steps"])) if "hold_steps" in trials else self.cfg.hold_steps
@@ -228,6 +228,8 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         balls = np.tile(trials["ball"], (individuals, 1))
         self.lowering = np.tile(lowering, individuals)
         self.gone_at = self.steps - 1 + self.lowering  # the step at which each trial's table goes
+        # the post-evaluation's second pass (a trial's own flag: an evaluator may split the trials)
+        self.retest = np.tile(trials["retest"], individuals) if "retest" in trials else None
         sim.qpos[:, self.ball_qpos:self.ball_qpos + 3] = balls
         sim.qpos[:, self.ball_qpos + 3:self.ball_qpos + 7] = [1, 0, 0, 0]
         sim.mocap_pos[:, self.table_mocap] = self.table_pos
@@ -328,8 +330,8 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
             long_z, long_touched = self._state_or_now(sim, self.long_test)
             details["held_long"] = self._held(long_z, long_touched).astype(float)
             details["braced_long"] = self._braced(long_z, long_touched).astype(float)
-        if self.lowering.any() and not self.lowering.all():  # the post-evaluation's second pass of its balls
-            details["retest"] = (self.lowering > 0).astype(float)
+        if self.retest is not None:
+            details["retest"] = np.asarray(self.retest, dtype=float)
         return fitness, details
 
     # -- curriculum ---------------------------------------------------------------------
@@ -374,8 +376,11 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         """The paper's success rate, with the long hold's and the lift's beside it, and by area:
         each rate, where the palm ended (its spread across areas: one place for all is area-blind)
         and what touched the ball when the table went."""
-        if "retest" in details:  # the post-evaluation's second pass of its balls, the table lowered first
-            lowered = details["retest"] > 0
+        retest = details.get("retest")
+        if retest is not None and not retest.any():
+            details = {k: v for k, v in details.items() if k != "retest"}
+        elif retest is not None:  # the post-evaluation's second pass of its balls, the table lowered first
+            lowered = retest > 0
             gentle = self.report({k: v[lowered] for k, v in details.items() if k != "retest"})
             report = self.report({k: v[~lowered] for k, v in details.items() if k != "retest"})
             rate = "held_long" if "held_long_rate" in gentle else "success"
