@@ -174,7 +174,7 @@ class Experiment:
         trials = trials or self.task.post_evaluation_trials()
         started = time.perf_counter()
         _, per_trial, details = self.evaluate(np.atleast_2d(params)[:1], trials, curriculum=curriculum)
-        headline = ~(details["retest"][0] > 0) if "retest" in details else np.ones(per_trial.shape[1], dtype=bool)
+        headline = details["retest"][0] == 0 if "retest" in details else slice(None)
         report = self.task.report({k: v[0] for k, v in details.items()})
         return {"fitness": float(per_trial[0, headline].sum()), "wall_s": round(time.perf_counter() - started, 3)} | report
 

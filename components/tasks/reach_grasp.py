@@ -376,11 +376,8 @@ class ReachGrasp(Task, WithTeacher, WithObjectives, WithDescriptors):
         """The paper's success rate, with the long hold's and the lift's beside it, and by area:
         each rate, where the palm ended (its spread across areas: one place for all is area-blind)
         and what touched the ball when the table went."""
-        retest = details.get("retest")
-        if retest is not None and not retest.any():
-            details = {k: v for k, v in details.items() if k != "retest"}
-        elif retest is not None:  # the post-evaluation's second pass of its balls, the table lowered first
-            lowered = retest > 0
+        if "retest" in details and details["retest"].any():  # the post-evaluation's second pass, the table lowered first
+            lowered = details["retest"] > 0
             gentle = self.report({k: v[lowered] for k, v in details.items() if k != "retest"})
             report = self.report({k: v[~lowered] for k, v in details.items() if k != "retest"})
             rate = "held_long" if "held_long_rate" in gentle else "success"
